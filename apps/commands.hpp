@@ -1,0 +1,5 @@
+#pragma once
+// One function per subcommand, each in its own cmd_<name>.cpp. argv[0] is the subcommand name.
+namespace kinescape::cli {
+int run_demo(int argc, char** argv);
+}  // namespace kinescape::cli

@@ -1,0 +1,62 @@
+// kinescape: the command-line front end. Thin: each subcommand parses options and calls the library.
+#include "cli.hpp"
+#include "commands.hpp"
+#include "kinescape/error.hpp"
+#include "kinescape/version.hpp"
+
+#include <cstring>
+#include <iostream>
+#include <span>
+
+namespace {
+
+struct Subcommand {
+  const char* name;
+  const char* summary;
+  int (*run)(int, char**);
+};
+
+constexpr Subcommand subcommands[] = {
+    {"demo", "a short tour: scaling, Jeans, isentropic outflow and a small DSMC run",
+     kinescape::cli::run_demo},
+};
+
+void print_usage(std::ostream& os) {
+  os << "kinescape " << kinescape::version << " — kinetic (DSMC) thermal atmospheric escape\n\n"
+     << "Usage: kinescape <subcommand> [options]   (kinescape <subcommand> --help for its options)\n\n"
+     << "Subcommands:\n";
+  for (const auto& s : subcommands) os << "  " << s.name << std::string(10 - std::strlen(s.name), ' ') << s.summary << '\n';
+}
+
+std::string accepted_names() {
+  std::string names;
+  for (const auto& s : subcommands) names += (names.empty() ? "" : ", ") + std::string(s.name);
+  return names;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace cli = kinescape::cli;
+  try {
+    if (argc < 2) throw kinescape::InputError("no subcommand given (accepted: " + accepted_names() + ")");
+    const std::string name = argv[1];
+    if (name == "--help" || name == "-h") {
+      print_usage(std::cout);
+      return cli::exit_ok;
+    }
+    if (name == "--version") {
+      std::cout << "kinescape " << kinescape::version << " (" << kinescape::git_revision << ")\n";
+      return cli::exit_ok;
+    }
+    for (const auto& s : std::span(subcommands))
+      if (name == s.name) return s.run(argc - 1, argv + 1);
+    throw kinescape::InputError("unknown subcommand '" + name + "' (accepted: " + accepted_names() + ")");
+  } catch (const kinescape::InputError& e) {
+    std::cerr << "kinescape: error: " << e.what() << '\n';
+    return cli::exit_bad_input;
+  } catch (const std::exception& e) {
+    std::cerr << "kinescape: internal error: " << e.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,17 @@
+# kinescape_cli_test(<name> EXIT <rc> REGEX <regex> [ONE_LINE] ARGS <arg>...)
+function(kinescape_cli_test name)
+  cmake_parse_arguments(T "ONE_LINE" "EXIT;REGEX" "ARGS" ${ARGN})
+  string(REPLACE ";" "\\;" args "${T_ARGS}")
+  add_test(NAME cli/${name}
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:kinescape_cli> "-DARGS=${args}"
+            -DEXPECT_RC=${T_EXIT} "-DEXPECT_REGEX=${T_REGEX}" -DEXPECT_LINES=${T_ONE_LINE}
+            -P ${CMAKE_CURRENT_LIST_DIR}/run_cli.cmake
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(cli/${name} PROPERTIES LABELS unit)
+endfunction()
+
+# Each subcommand's cases live in their own file beside this one.
+file(GLOB cli_case_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/cases_*.cmake)
+foreach(f IN LISTS cli_case_files)
+  include(${f})
+endforeach()
