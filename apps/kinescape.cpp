@@ -19,6 +19,10 @@ struct Subcommand {
 constexpr Subcommand subcommands[] = {
     {"demo", "a short tour: scaling, Jeans, isentropic outflow and a small DSMC run",
      kinescape::cli::run_demo},
+    {"scale", "physical set-up <-> (lambda0, Kn0): body mass, n0, SI units", kinescape::cli::run_scale},
+    {"jeans", "Jeans and modified-Jeans escape flux and rate", kinescape::cli::run_jeans},
+    {"run", "one DSMC case: profiles, v_par histograms and the escape rate with its error",
+     kinescape::cli::run_run},
 };
 
 void print_usage(std::ostream& os) {

@@ -6,5 +6,5 @@ target_include_directories(kinescape PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 target_link_libraries(kinescape PUBLIC Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json
-                      Threads::Threads PRIVATE kinescape_warnings)
+                      Threads::Threads OpenMP::OpenMP_CXX PRIVATE kinescape_warnings)
 target_compile_features(kinescape PUBLIC cxx_std_20)

@@ -1,6 +1,7 @@
 # Runs the CLI once and checks its exit status and its output.
 # -DCLI=<exe> -DARGS=<;-list> -DEXPECT_RC=<n> -DEXPECT_REGEX=<regex> [-DEXPECT_LINES=1]
-execute_process(COMMAND ${CLI} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(argv ${ARGS})  # the -D value arrives as one string: re-split it into arguments
+execute_process(COMMAND ${CLI} ${argv} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc STREQUAL EXPECT_RC)
   message(FATAL_ERROR "exit status ${rc}, expected ${EXPECT_RC}\nstdout: ${out}\nstderr: ${err}")
 endif()

@@ -1,0 +1,148 @@
+// `kinescape run`: one DSMC case, written to DIR/{profile.dat, vdf_r*.dat, run.json}.
+#include "cli.hpp"
+#include "commands.hpp"
+#include "kinescape/dsmc/simulation.hpp"
+#include "kinescape/error.hpp"
+#include "kinescape/io/run_output.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+namespace kinescape::cli {
+
+namespace {
+
+enum class ProgressMode { never, automatic, always };
+
+ProgressMode parse_progress(const std::string& s) {
+  if (s == "never") return ProgressMode::never;
+  if (s == "auto") return ProgressMode::automatic;
+  if (s == "always") return ProgressMode::always;
+  throw InputError("--progress '" + s + "' is unknown (accepted: never, auto, always)");
+}
+
+/// Progress on stderr: redrawn in place on a terminal, otherwise a plain line about every 10%.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(ProgressMode mode) : tty_(isatty(2) != 0), on_(mode == ProgressMode::always || (mode == ProgressMode::automatic)) {}
+  void operator()(const dsmc::ProgressInfo& p) {
+    if (!on_) return;
+    char line[256];
+    const bool sampling = p.phase == dsmc::Phase::sampling;
+    std::snprintf(line, sizeof line, "%s t = %.4g R0/C0, %zu molecules, %.0f escaped, Phi/Phi00 = %.5g%s%s",
+                  sampling ? "sampling " : "transient", p.time, p.molecules, p.escaped, p.phi,
+                  sampling ? (" +- " + fmt(p.phi_err)).c_str() : "",
+                  p.fraction >= 0 ? ("  [" + fmt(100 * p.fraction) + "%]").c_str() : "");
+    if (tty_) {
+      std::fprintf(stderr, "\r\033[K%s", line);
+      return;
+    }
+    const int decile = p.fraction >= 0 ? static_cast<int>(10 * p.fraction) : -1;
+    if (p.phase != last_phase_ || decile > last_decile_ || (decile < 0 && ++quiet_ % 20 == 0)) {
+      std::fprintf(stderr, "%s\n", line);
+      last_decile_ = decile;
+      last_phase_ = p.phase;
+    }
+  }
+  ~ProgressPrinter() {
+    if (on_ && tty_) std::fputc('\n', stderr);
+  }
+
+ private:
+  static std::string fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2g", v);
+    return b;
+  }
+  bool tty_, on_;
+  int last_decile_ = -1, quiet_ = 0;
+  dsmc::Phase last_phase_ = dsmc::Phase::done;
+};
+
+}  // namespace
+
+int run_run(int argc, char** argv) {
+  dsmc::RunConfig d;
+  po::options_description opts("run options");
+  opts.add_options()
+      ("lambda0", po::value<double>(), "Jeans parameter at R0 (>= 0), required")
+      ("kn0", po::value<double>(), "Knudsen number l0/R0 (> 0), required")
+      ("r1", po::value<double>()->default_value(0), "outer boundary R1/R0 (0: 40, or 6 for lambda0 >= 12)")
+      ("collisions", po::value<std::string>()->default_value("on"), "on | off (free molecular flow)")
+      ("model", po::value<std::string>()->default_value("hs"), "collision model: hs | vhs | vss")
+      ("omega", po::value<double>()->default_value(0.5), "VHS/VSS viscosity exponent [0.5, 1]")
+      ("alpha", po::value<double>()->default_value(1.0), "VSS scattering exponent [1, 2]")
+      ("seed", po::value<std::uint64_t>()->default_value(1), "random seed")
+      ("threads", po::value<int>()->default_value(1), "threads (results reproducible per seed and thread count)")
+      ("out", po::value<std::string>()->default_value("out"), "output directory")
+      ("target-error", po::value<double>()->default_value(d.target_error), "stop when sigma(Phi)/Phi <= E")
+      ("max-time", po::value<double>()->default_value(0), "wall-clock limit in seconds (0: none)")
+      ("particles-per-cell", po::value<double>()->default_value(d.particles_per_cell), "molecules per cell at density n0")
+      ("step-factor", po::value<double>()->default_value(d.step_factor), "time step / shortest collision time")
+      ("cell-factor", po::value<double>()->default_value(d.cell_factor), "cell width / local mean free path")
+      ("subcells", po::value<int>()->default_value(d.subcells), "sub-cells per cell for partner selection")
+      ("batch-time", po::value<double>()->default_value(0), "sampling batch length in R0/C0 (0: default)")
+      ("min-batches", po::value<int>()->default_value(d.min_batches), "fewest sampling batches")
+      ("max-batches", po::value<int>()->default_value(d.max_batches), "most sampling batches")
+      ("max-transient", po::value<double>()->default_value(0), "simulated time allowed to reach steady state")
+      ("vdf-radius", po::value<std::vector<double>>()->composing(), "radius (R0) for a v_par histogram; repeatable")
+      ("progress", po::value<std::string>()->default_value("auto"), "never | auto | always");
+  po::variables_map vm;
+  if (!parse(argc, argv,
+             "Usage: kinescape run --lambda0 L --kn0 K [--r1 R] [--collisions on|off] [--model hs|vhs|vss]\n"
+             "       [--seed N] [--threads N] [--out DIR] [--target-error E] [--max-time S] ...",
+             opts, vm))
+    return exit_ok;
+  dsmc::RunConfig c;
+  c.lambda0 = required<double>(vm, "lambda0");
+  c.kn0 = required<double>(vm, "kn0");
+  c.r1 = vm["r1"].as<double>();
+  const auto coll = vm["collisions"].as<std::string>();
+  if (coll != "on" && coll != "off") throw InputError("--collisions '" + coll + "' is unknown (accepted: on, off)");
+  c.collisions = coll == "on";
+  c.model = dsmc::parse_collision_model(vm["model"].as<std::string>());
+  c.omega = vm["omega"].as<double>();
+  c.alpha = vm["alpha"].as<double>();
+  c.seed = vm["seed"].as<std::uint64_t>();
+  c.threads = vm["threads"].as<int>();
+  c.target_error = vm["target-error"].as<double>();
+  c.max_time = vm["max-time"].as<double>();
+  c.particles_per_cell = vm["particles-per-cell"].as<double>();
+  c.step_factor = vm["step-factor"].as<double>();
+  c.cell_factor = vm["cell-factor"].as<double>();
+  c.subcells = vm["subcells"].as<int>();
+  c.batch_time = vm["batch-time"].as<double>();
+  c.min_batches = vm["min-batches"].as<int>();
+  c.max_batches = vm["max-batches"].as<int>();
+  c.max_transient = vm["max-transient"].as<double>();
+  if (vm.count("vdf-radius")) c.vdf_radii = vm["vdf-radius"].as<std::vector<double>>();
+  const ProgressMode mode = parse_progress(vm["progress"].as<std::string>());
+  const std::string out = vm["out"].as<std::string>();
+
+  dsmc::Simulation sim(c);
+  const auto& rc = sim.config();
+  std::cerr << "kinescape run: lambda0 = " << rc.lambda0 << ", Kn0 = " << rc.kn0 << ", R1 = " << rc.r1
+            << ", model = " << dsmc::to_string(rc.model) << ", collisions = " << (rc.collisions ? "on" : "off")
+            << ", seed = " << rc.seed << ", threads = " << rc.threads << ", cells = " << sim.mesh().cells() << '\n';
+  dsmc::RunSummary s;
+  {
+    ProgressPrinter printer(mode);
+    s = sim.run([&](const dsmc::ProgressInfo& p) { printer(p); });
+  }
+  io::write_run_outputs(out, sim, s);
+  std::fprintf(stderr,
+               "kinescape run: dt = %.4g R0/C0 = %.3g of the shortest collision time %.4g; %zu cells; weight %.4g\n"
+               "kinescape run: %s\n"
+               "kinescape run: Phi/Phi00 = %.6g +- %.2g (%.0f batches, lag-1 autocorrelation %.2f); wall %.1f s; "
+               "%.3g particle-steps (%.1f ns each)\n",
+               s.dt, std::isfinite(s.dt_collision_time) ? s.dt / s.dt_collision_time : 0.0, s.dt_collision_time,
+               s.cells, s.weight, s.steady_reason.c_str(), s.phi, s.phi_err, s.batches, s.batch_autocorrelation,
+               s.wall_seconds, s.particle_steps, 1e9 * s.wall_seconds / std::max(1.0, s.particle_steps));
+  std::cout << out << "/run.json\n";
+  return s.steady ? exit_ok : exit_not_steady;
+}
+
+}  // namespace kinescape::cli

@@ -1,0 +1,32 @@
+#pragma once
+// Simulated molecules as a structure of arrays. Velocities are in the molecule's local frame:
+// radial v_r and two tangential components (any orthonormal pair; spherical symmetry makes the
+// tangential frame's orientation irrelevant, so collisions treat the frames of partners as aligned).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace kinescape::dsmc {
+
+struct Particles {
+  std::vector<double> r, vr, vt1, vt2;
+  std::vector<std::uint32_t> cell;  // owning cell (or the dead marker after a move)
+
+  std::size_t size() const { return r.size(); }
+  void resize(std::size_t n) {
+    r.resize(n);
+    vr.resize(n);
+    vt1.resize(n);
+    vt2.resize(n);
+    cell.resize(n);
+  }
+  void push_back(double r_, double vr_, double vt1_, double vt2_, std::uint32_t cell_) {
+    r.push_back(r_);
+    vr.push_back(vr_);
+    vt1.push_back(vt1_);
+    vt2.push_back(vt2_);
+    cell.push_back(cell_);
+  }
+};
+
+}  // namespace kinescape::dsmc

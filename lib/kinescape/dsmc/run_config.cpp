@@ -1,0 +1,52 @@
+#include "kinescape/dsmc/run_config.hpp"
+
+#include "kinescape/error.hpp"
+
+#include <cmath>
+
+namespace kinescape::dsmc {
+
+void RunConfig::resolve() {
+  require_at_least("lambda0", lambda0, 0.0);
+  require_positive("kn0", kn0);
+  if (r1 == 0) r1 = lambda0 >= 12 ? 6.0 : 40.0;  // the paper's domains
+  require_at_least("r1", r1, 1.0, true);
+  if (model == CollisionModel::hard_sphere) {
+    if (omega != 0.5 || alpha != 1.0) throw InputError("model hs takes no omega/alpha (use --model vhs or vss)");
+  } else if (model == CollisionModel::vhs && alpha != 1.0) {
+    throw InputError("model vhs scatters isotropically: alpha = " + format_number(alpha) + " needs --model vss");
+  }
+  require_between("omega", omega, 0.5, 1.0);
+  require_between("alpha", alpha, 1.0, 2.0);
+  require_at_least("particles-per-cell", particles_per_cell, 1.0);
+  require_between("step-factor", step_factor, 0.0, 2.0, true);
+  require_between("cell-factor", cell_factor, 0.0, 2.0, true);
+  require_between("subcells", subcells, 1, 64);
+  // A batch long enough to decorrelate escape counts: a few crossings of the inner region.
+  if (batch_time == 0) batch_time = 0.5;
+  require_positive("batch-time", batch_time);
+  require_between("min-batches", min_batches, 4, 100000);
+  require_between("max-batches", max_batches, min_batches, 1e7);
+  require_between("target-error", target_error, 0.0, 1.0, true);
+  require_at_least("max-time", max_time, 0.0);
+  // Fill-in time of the domain: several slow crossings of R1 - R0.
+  if (max_transient == 0) max_transient = 20 + 6 * (r1 - 1);
+  require_positive("max-transient", max_transient);
+  for (double r : vdf_radii) require_between("vdf radius", r, 1.0, r1, false, true);
+  require_between("threads", threads, 1, 256);
+}
+
+NLOHMANN_JSON_SERIALIZE_ENUM(CollisionModel, {{CollisionModel::hard_sphere, "hs"},
+                                             {CollisionModel::vhs, "vhs"},
+                                             {CollisionModel::vss, "vss"}})
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunConfig, lambda0, kn0, r1, collisions, model, omega, alpha,
+                                   particles_per_cell, step_factor, cell_factor, subcells, batch_time,
+                                   min_batches, max_batches, target_error, max_time, max_transient,
+                                   vdf_radii, seed, threads)
+
+nlohmann::json RunConfig::to_json() const { return *this; }
+
+RunConfig RunConfig::from_json(const nlohmann::json& j) { return j.get<RunConfig>(); }
+
+}  // namespace kinescape::dsmc

@@ -1,0 +1,47 @@
+#pragma once
+// Everything that defines a DSMC run. Physics (lambda0, Kn0, R1, model) plus numerics, whose
+// defaults derive from (lambda0, Kn0) so a user only names the physics.
+#include "kinescape/dsmc/collide_vss.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace kinescape::dsmc {
+
+struct RunConfig {
+  // Physics
+  double lambda0 = 0;      // Jeans parameter at R0
+  double kn0 = 1e-3;       // l0 / R0
+  double r1 = 0;           // outer boundary (R0); 0 = default for lambda0 (see resolve())
+  bool collisions = true;
+  CollisionModel model = CollisionModel::hard_sphere;
+  double omega = 0.5;      // VHS/VSS exponent (0.5 = hard sphere)
+  double alpha = 1.0;      // VSS scattering exponent
+  // Numerics
+  double particles_per_cell = 30;  // simulated molecules per cell at the reference density n0
+  double step_factor = 1.0 / 3;    // time step / shortest collision time
+  double cell_factor = 1.0 / 3;    // cell width / local mean free path
+  int subcells = 4;                // sub-cells per cell for choosing close partners
+  double batch_time = 0;           // sampling batch length (R0/C0); 0 = default
+  int min_batches = 10;
+  int max_batches = 400;
+  double target_error = 0.01;      // stop sampling when sigma(Phi)/Phi <= this
+  double max_time = 0;             // wall-clock seconds; 0 = unlimited
+  double max_transient = 0;        // simulated time allowed to reach steady state; 0 = default
+  std::vector<double> vdf_radii;   // v_par histograms at these radii
+  // Run control
+  std::uint64_t seed = 1;
+  int threads = 1;
+
+  /// Fills the derived defaults (r1, batch_time, max_transient) and validates every field
+  /// (InputError naming the value and the accepted range).
+  void resolve();
+
+  nlohmann::json to_json() const;
+  static RunConfig from_json(const nlohmann::json& j);
+};
+
+}  // namespace kinescape::dsmc

@@ -1,0 +1,491 @@
+#include "kinescape/dsmc/simulation.hpp"
+
+#include "kinescape/constants.hpp"
+#include "kinescape/dsmc/boundary.hpp"
+#include "kinescape/dsmc/source.hpp"
+#include "kinescape/error.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+namespace kinescape::dsmc {
+
+namespace {
+
+constexpr std::size_t subwindows_per_window = 8;
+constexpr int flux_groups = 8;
+constexpr std::uint32_t dead = 0xffffffffu;
+
+double cbar(double T) { return 2 * std::sqrt(T / constants::pi); }  // mean speed, C0
+
+/// Initial density estimate: barometric where gravity binds the gas, capped by the 1/r^2 decay of an
+/// outflow; an overestimate, so the first mesh is fine enough everywhere.
+double estimated_density(double lambda0, double r) {
+  return std::min(std::exp(lambda0 * (1 / r - 1)), 1.0 / (r * r));
+}
+
+/// Contiguous ranges [begin, end) of n items split into `parts` nearly equal chunks.
+std::pair<std::size_t, std::size_t> chunk(std::size_t n, int parts, int i) {
+  const std::size_t p = static_cast<std::size_t>(parts), k = static_cast<std::size_t>(i);
+  return {n * k / p, n * (k + 1) / p};
+}
+
+}  // namespace
+
+double BatchSeries::mean() const {
+  return values.empty() ? 0.0 : std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
+double BatchSeries::standard_error() const {
+  const auto n = static_cast<double>(values.size());
+  if (n < 2) return INFINITY;
+  const double m = mean();
+  double s2 = 0;
+  for (double v : values) s2 += (v - m) * (v - m);
+  return std::sqrt(s2 / (n - 1) / n);
+}
+
+double BatchSeries::lag1_autocorrelation() const {
+  if (values.size() < 3) return 0;
+  const double m = mean();
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    den += (values[i] - m) * (values[i] - m);
+    if (i + 1 < values.size()) num += (values[i] - m) * (values[i + 1] - m);
+  }
+  return den > 0 ? num / den : 0;
+}
+
+Simulation::Simulation(RunConfig config)
+    : config_([&] {
+        config.resolve();
+        return config;
+      }()),
+      collide_(1 / (std::sqrt(2.0) * config_.kn0), config_.omega, config_.alpha) {
+  mover_.gm = config_.lambda0 / 2;
+  for (int t = 0; t < config_.threads; ++t) streams_.push_back(make_stream(config_.seed, static_cast<std::uint64_t>(t) + 1));
+  source_stream_ = make_stream(config_.seed, 0);
+  build_initial_mesh();
+  // Weight: `particles_per_cell` simulated molecules in the first cell at the reference density n0.
+  weight_ = mesh_.volume(0) / config_.particles_per_cell;
+  choose_time_step(nullptr);
+  monitor_ = SteadyStateMonitor(subwindows_per_window, weight_ / source_rate);
+}
+
+void Simulation::build_initial_mesh() {
+  MeshRules rules;
+  rules.lambda0 = config_.lambda0;
+  rules.kn0 = config_.kn0;
+  rules.r1 = config_.r1;
+  rules.mfp_fraction = config_.cell_factor;
+  const double l0 = config_.lambda0;
+  adopt_mesh(ShellMesh::build(rules, [l0](double r) { return estimated_density(l0, r); }, [](double) { return 1.0; }));
+}
+
+void Simulation::adopt_mesh(ShellMesh mesh) {
+  mesh_ = std::move(mesh);
+  const std::uint32_t cells = mesh_.cells();
+  ntc_.assign(cells, NtcState{collide_.sigma_g(4.0)});
+  for (std::size_t i = 0; i < parts_.size(); ++i) parts_.cell[i] = mesh_.find(parts_.r[i]);
+  window_.reset(cells);
+  sampling_.reset(cells);
+  sep_sum_.assign(cells, 0.0);
+  sep_count_.assign(cells, 0.0);
+  histogram_cells_.clear();
+  histograms_.clear();
+  for (double radius : config_.vdf_radii) {
+    histogram_cells_.push_back(mesh_.find(radius));
+    VelocityHistogram h;
+    h.radius = radius;
+    h.counts.assign(200, 0.0);
+    histograms_.push_back(h);
+  }
+  sort();
+}
+
+void Simulation::choose_time_step(const Profile* sampled) {
+  // Shortest collision time l / cbar where the gas is collisional (n0-scaled density estimate or samples).
+  double tau = INFINITY;
+  if (sampled == nullptr) {
+    tau = config_.kn0 / cbar(1.0);
+  } else {
+    for (std::size_t c = 0; c < sampled->size(); ++c) {
+      if (sampled->molecules[c] < 2 || !(sampled->T[c] > 0)) continue;
+      tau = std::min(tau, config_.kn0 / (sampled->n[c] * cbar(sampled->T[c])));
+    }
+    if (!std::isfinite(tau)) tau = config_.kn0 / cbar(1.0);
+  }
+  if (config_.collisions) {
+    dt_collision_time_ = tau;
+    dt_ = config_.step_factor * tau;
+  } else {
+    // Collisionless: orbits are exact at any step (the mover sub-steps); the step only sets how
+    // finely the first cell is sampled: a thermal molecule crosses it in about 1/step_factor steps.
+    dt_collision_time_ = INFINITY;
+    dt_ = config_.step_factor * (mesh_.hi(0) - mesh_.lo(0));
+  }
+}
+
+void Simulation::inject() {
+  const double expected = source_rate * dt_ / weight_ + inject_carry_;
+  const auto count = static_cast<std::size_t>(expected);
+  inject_carry_ = expected - static_cast<double>(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    auto v = emit_velocity(source_stream_);
+    // Emitted at a uniformly random instant of the step, so no artificial layer forms at R0.
+    double r = 1.0, vr = v.vr, vt = std::sqrt(v.vt1 * v.vt1 + v.vt2 * v.vt2);
+    const double vt_old = vt;
+    mover_.advance(r, vr, vt, uniform_open(source_stream_) * dt_);
+    const Fate fate = apply_boundaries(r, vr, vt, mesh_.r1(), mover_.gm);
+    emitted_ += 1;
+    if (fate == Fate::absorbed) {
+      absorbed_ += 1;
+      continue;
+    }
+    if (fate == Fate::escaped) {
+      escaped_ += 1;
+      window_escaped_ += 1;
+      const double e = vr * vr + vt * vt - 2 * mover_.gm / r;
+      escaped_energy_ += e;
+      window_energy_ += e;
+      continue;
+    }
+    const double scale = vt_old > 0 ? vt / vt_old : 0.0;
+    parts_.push_back(r, vr, v.vt1 * scale, v.vt2 * scale, mesh_.locate(r, 0));
+  }
+}
+
+void Simulation::move() {
+  const int T = config_.threads;
+  const std::size_t n = parts_.size();
+  std::vector<double> esc(T, 0), esc_energy(T, 0), abs(T, 0);
+  const double r1 = mesh_.r1();
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+  for (int t = 0; t < T; ++t) {
+    const auto [begin, end] = chunk(n, T, t);
+    for (std::size_t i = begin; i < end; ++i) {
+      double r = parts_.r[i], vr = parts_.vr[i];
+      const double vt_old = std::sqrt(parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i]);
+      double vt = vt_old;
+      mover_.advance(r, vr, vt, dt_);
+      const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
+      if (fate != Fate::stays) {
+        if (fate == Fate::escaped) {
+          esc[t] += 1;
+          esc_energy[t] += vr * vr + vt * vt - 2 * mover_.gm / r;
+        } else {
+          abs[t] += 1;
+        }
+        parts_.cell[i] = dead;
+        continue;
+      }
+      const double scale = vt_old > 0 ? vt / vt_old : 0.0;
+      parts_.r[i] = r;
+      parts_.vr[i] = vr;
+      parts_.vt1[i] *= scale;
+      parts_.vt2[i] *= scale;
+      parts_.cell[i] = mesh_.locate(r, parts_.cell[i]);
+    }
+  }
+  for (int t = 0; t < T; ++t) {
+    escaped_ += esc[t];
+    window_escaped_ += esc[t];
+    escaped_energy_ += esc_energy[t];
+    window_energy_ += esc_energy[t];
+    absorbed_ += abs[t];
+  }
+  particle_steps_ += static_cast<double>(n);
+}
+
+void Simulation::sort() {
+  // Stable counting sort by (cell, sub-cell); dead molecules drop out. Sub-cells keep collision
+  // partners close and the order within a cell nearly radial.
+  const int T = config_.threads;
+  const auto S = static_cast<std::uint32_t>(config_.subcells);
+  const std::uint32_t keys = mesh_.cells() * S;
+  const std::size_t n = parts_.size();
+  std::vector<std::uint32_t> key(n);
+  std::vector<std::vector<std::uint32_t>> hist(T, std::vector<std::uint32_t>(keys + 1, 0));
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+  for (int t = 0; t < T; ++t) {
+    const auto [begin, end] = chunk(n, T, t);
+    auto& h = hist[t];
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::uint32_t c = parts_.cell[i];
+      std::uint32_t k = keys;
+      if (c != dead) {
+        const double frac = (parts_.r[i] - mesh_.lo(c)) / (mesh_.hi(c) - mesh_.lo(c));
+        k = c * S + std::min(S - 1, static_cast<std::uint32_t>(std::max(0.0, frac) * S));
+      }
+      key[i] = k;
+      ++h[k];
+    }
+  }
+  // Exclusive prefix over (key, chunk) so each chunk scatters into its own slots: deterministic.
+  std::uint32_t running = 0;
+  offsets_.assign(keys + 1, 0);
+  for (std::uint32_t k = 0; k <= keys; ++k) {
+    offsets_[k] = running;
+    for (int t = 0; t < T; ++t) {
+      const std::uint32_t c = hist[t][k];
+      hist[t][k] = running;
+      running += c;
+    }
+  }
+  const std::size_t live = offsets_[keys];
+  scratch_.resize(live);
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+  for (int t = 0; t < T; ++t) {
+    const auto [begin, end] = chunk(n, T, t);
+    auto& h = hist[t];
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::uint32_t k = key[i];
+      if (k == keys) continue;
+      const std::uint32_t j = h[k]++;
+      scratch_.r[j] = parts_.r[i];
+      scratch_.vr[j] = parts_.vr[i];
+      scratch_.vt1[j] = parts_.vt1[i];
+      scratch_.vt2[j] = parts_.vt2[i];
+      scratch_.cell[j] = parts_.cell[i];
+    }
+  }
+  std::swap(parts_, scratch_);
+}
+
+void Simulation::collide_and_sample() {
+  const int T = config_.threads;
+  const auto S = static_cast<std::uint32_t>(config_.subcells);
+  const std::uint32_t cells = mesh_.cells();
+  const auto cell_begin = [&](std::uint32_t c) { return offsets_[c * S]; };
+  // Balanced contiguous cell ranges: equal numbers of molecules per chunk.
+  std::vector<std::uint32_t> first_cell(T + 1, cells);
+  first_cell[0] = 0;
+  {
+    std::uint32_t c = 0;
+    const double total = static_cast<double>(parts_.size());
+    for (int t = 1; t < T; ++t) {
+      const double target = total * t / T;
+      while (c < cells && cell_begin(c) < target) ++c;
+      first_cell[t] = c;
+    }
+  }
+  std::vector<double> coll(T, 0);
+  const double dt_w = dt_ * weight_;
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+  for (int t = 0; t < T; ++t) {
+    Engine& rng = streams_[t];
+    for (std::uint32_t c = first_cell[t]; c < first_cell[t + 1]; ++c) {
+      const std::uint32_t begin = cell_begin(c), end = offsets_[(c + 1) * S];
+      if (config_.collisions) {
+        const CollisionCell cell{begin, end, &offsets_[c * S], S, mesh_.lo(c), mesh_.hi(c), mesh_.volume(c)};
+        const bool sampling = phase_ == Phase::sampling;
+        const auto n = static_cast<double>(
+            collide_cell(collide_, parts_, cell, dt_w, ntc_[c], rng, sampling ? &sep_sum_[c] : nullptr));
+        coll[t] += n;
+        if (sampling) sep_count_[c] += n;
+      }
+      for (std::uint32_t i = begin; i < end; ++i)
+        window_.add(c, parts_.vr[i], parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i]);
+    }
+  }
+  for (int t = 0; t < T; ++t) collisions_ += coll[t];
+  window_.steps += 1;
+  if (phase_ == Phase::sampling) {
+    for (std::size_t h = 0; h < histograms_.size(); ++h) {
+      const std::uint32_t c = histogram_cells_[h];
+      auto& hist = histograms_[h];
+      const double inv = 1 / hist.bin_width();
+      for (std::uint32_t i = cell_begin(c); i < offsets_[(c + 1) * S]; ++i) {
+        const double b = (parts_.vr[i] - hist.v_min) * inv;
+        if (b >= 0 && b < static_cast<double>(hist.counts.size())) hist.counts[static_cast<std::size_t>(b)] += 1;
+      }
+    }
+  }
+}
+
+void Simulation::step() {
+  move();
+  inject();
+  sort();
+  collide_and_sample();
+  time_ += dt_;
+  window_time_ += dt_;
+}
+
+void Simulation::reset_window() {
+  window_.reset(mesh_.cells());
+  window_escaped_ = 0;
+  window_energy_ = 0;
+  window_time_ = 0;
+}
+
+void Simulation::finish_batch() {
+  const double phi_unit = weight_ / (source_rate * window_time_);
+  phi_batches_.values.push_back(window_escaped_ * phi_unit);
+  energy_batches_.values.push_back(window_energy_ * phi_unit);
+  const Profile batch = make_profile(mesh_, window_, weight_);
+  for (std::size_t c = 0; c < batch.size(); ++c) {
+    n_batch_sum_[c] += batch.n[c];
+    n_batch_sq_[c] += batch.n[c] * batch.n[c];
+    flux_batch_sum_[c] += batch.flux[c];
+    flux_batch_sq_[c] += batch.flux[c] * batch.flux[c];
+  }
+  sampling_.merge(window_);
+  reset_window();
+}
+
+namespace {
+
+/// Mean 4 pi r^2 n u in `groups` radial groups equally spaced in log r (molecule-weighted).
+std::vector<double> group_fluxes(const Profile& p, double r1, int groups) {
+  std::vector<double> sum(groups, 0), w(groups, 0);
+  for (std::size_t c = 0; c < p.size(); ++c) {
+    if (p.molecules[c] <= 0) continue;
+    const int g = std::min(groups - 1, static_cast<int>(std::log(p.r[c]) / std::log(r1) * groups));
+    sum[g] += p.flux[c] * p.molecules[c];
+    w[g] += p.molecules[c];
+  }
+  std::vector<double> out;
+  for (int g = 0; g < groups; ++g)
+    if (w[g] > 0) out.push_back(sum[g] / w[g]);
+  return out;
+}
+
+/// Density interpolated (log-linear) between cell centres of a sampled profile.
+std::function<double(double)> sampled_density(const Profile& p) {
+  std::vector<double> r, logn;
+  for (std::size_t c = 0; c < p.size(); ++c)
+    if (p.n[c] > 0) {
+      r.push_back(p.r[c]);
+      logn.push_back(std::log(p.n[c]));
+    }
+  return [r, logn](double x) {
+    if (r.empty()) return 1.0;
+    if (x <= r.front()) return std::exp(logn.front());
+    if (x >= r.back()) return std::exp(logn.back());
+    const auto k = static_cast<std::size_t>(std::upper_bound(r.begin(), r.end(), x) - r.begin());
+    const double f = (x - r[k - 1]) / (r[k] - r[k - 1]);
+    return std::exp(logn[k - 1] + f * (logn[k] - logn[k - 1]));
+  };
+}
+
+}  // namespace
+
+RunSummary Simulation::run(const std::function<void(const ProgressInfo&)>& progress) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const auto wall = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
+  const auto out_of_time = [&] { return config_.max_time > 0 && wall() > config_.max_time; };
+  RunSummary s;
+  // Transient: the front of the expanding gas must at least have crossed the domain once.
+  const double min_transient = 2 + (config_.r1 - 1);
+  const double sub_time = config_.batch_time / static_cast<double>(subwindows_per_window);
+  bool remeshed = false;
+  SteadyVerdict verdict;
+  CellMoments last_window;
+  last_window.reset(mesh_.cells());
+  reset_window();
+  while (true) {
+    step();
+    if (window_time_ < sub_time) continue;
+    const Profile sub = make_profile(mesh_, window_, weight_);
+    monitor_.add({window_time_, window_escaped_, group_fluxes(sub, config_.r1, flux_groups)});
+    last_window.merge(window_);
+    reset_window();
+    if (!monitor_.window_complete()) continue;
+    verdict = monitor_.verdict();
+    if (progress) progress({Phase::transient, time_, verdict.phi, 0, -1, parts_.size(), escaped_});
+    if (time_ >= min_transient && verdict.steady) {
+      if (remeshed) break;
+      // One re-adaptation of the mesh (and step) to the sampled density, then prove steadiness again.
+      const Profile sampled = make_profile(mesh_, last_window, weight_);
+      MeshRules rules;
+      rules.lambda0 = config_.lambda0;
+      rules.kn0 = config_.kn0;
+      rules.r1 = config_.r1;
+      rules.mfp_fraction = config_.cell_factor;
+      adopt_mesh(ShellMesh::build(rules, sampled_density(sampled), [](double) { return 1.0; }));
+      choose_time_step(&sampled);
+      monitor_.clear();
+      remeshed = true;
+    }
+    last_window.reset(mesh_.cells());
+    if (time_ > config_.max_transient || out_of_time()) break;
+  }
+  s.time_transient = time_;
+  s.steady = verdict.steady && remeshed;
+  s.steady_reason = (s.steady ? "steady: " : "NOT steady: ") + verdict.describe();
+  s.flux_max_deviation = verdict.max_flux_deviation;
+
+  // Sampling in batches.
+  phase_ = Phase::sampling;
+  const std::uint32_t cells = mesh_.cells();
+  sampling_.reset(cells);
+  n_batch_sum_.assign(cells, 0);
+  n_batch_sq_.assign(cells, 0);
+  flux_batch_sum_.assign(cells, 0);
+  flux_batch_sq_.assign(cells, 0);
+  reset_window();
+  const double t0 = time_;
+  if (s.steady) {
+    while (true) {
+      step();
+      if (window_time_ < config_.batch_time) continue;
+      finish_batch();
+      const auto nb = static_cast<int>(phi_batches_.values.size());
+      const double phi = phi_batches_.mean(), err = phi_batches_.standard_error();
+      if (progress) {
+        const double fraction = nb >= config_.min_batches && phi > 0 && std::isfinite(err)
+                                    ? std::min(1.0, std::pow(config_.target_error * phi / err, 2))
+                                    : static_cast<double>(nb) / config_.min_batches;
+        progress({Phase::sampling, time_, phi, err, fraction, parts_.size(), escaped_});
+      }
+      if (nb >= config_.min_batches && phi > 0 && err <= config_.target_error * phi) break;
+      if (nb >= config_.max_batches || out_of_time()) break;
+    }
+  }
+  s.time_sampling = time_ - t0;
+  phase_ = Phase::done;
+
+  // Results.
+  profile_ = make_profile(mesh_, sampling_, weight_);
+  const double nb = static_cast<double>(phi_batches_.values.size());
+  flux_err_.assign(cells, 0);
+  n_err_.assign(cells, 0);
+  for (std::uint32_t c = 0; c < cells && nb >= 2; ++c) {
+    const auto sem = [nb](double sum, double sq) {
+      const double m = sum / nb;
+      return std::sqrt(std::max(0.0, sq / nb - m * m) / (nb - 1));
+    };
+    flux_err_[c] = sem(flux_batch_sum_[c], flux_batch_sq_[c]);
+    n_err_[c] = sem(n_batch_sum_[c], n_batch_sq_[c]);
+  }
+  s.phi = phi_batches_.mean();
+  s.phi_err = phi_batches_.standard_error();
+  s.energy_escape = energy_batches_.mean();
+  s.energy_escape_err = energy_batches_.standard_error();
+  s.batches = nb;
+  s.batch_autocorrelation = phi_batches_.lag1_autocorrelation();
+  s.n_emitted = emitted_;
+  s.n_escaped = escaped_;
+  s.n_absorbed = absorbed_;
+  s.particle_steps = particle_steps_;
+  s.collisions = collisions_;
+  s.dt = dt_;
+  s.dt_collision_time = dt_collision_time_;
+  s.weight = weight_;
+  s.cells = cells;
+  s.molecules_final = parts_.size();
+  for (std::uint32_t c = 0; c < cells; ++c)
+    if (sep_count_[c] > 0 && profile_.n[c] > 0)
+      s.max_separation_over_mfp =
+          std::max(s.max_separation_over_mfp, sep_sum_[c] / sep_count_[c] / (config_.kn0 / profile_.n[c]));
+  s.wall_seconds = wall();
+  return s;
+}
+
+}  // namespace kinescape::dsmc

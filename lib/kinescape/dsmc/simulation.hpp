@@ -1,0 +1,121 @@
+#pragma once
+// The DSMC run loop for the 1-D spherical atmosphere: inject at R0, move on exact orbits, apply the
+// boundaries, sort by cell, collide (NTC) and sample; transient until steady, one re-adaptation of
+// the mesh from the sampled density, then sampling in batches until the escape rate is known to
+// the target error.
+#include "kinescape/dsmc/collide_vss.hpp"
+#include "kinescape/dsmc/kepler_mover.hpp"
+#include "kinescape/dsmc/particles.hpp"
+#include "kinescape/dsmc/random.hpp"
+#include "kinescape/dsmc/run_config.hpp"
+#include "kinescape/dsmc/sampler.hpp"
+#include "kinescape/dsmc/shell_mesh.hpp"
+#include "kinescape/dsmc/steady_state.hpp"
+
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace kinescape::dsmc {
+
+enum class Phase { transient, sampling, done };
+
+/// Histogram of v_par (C0) in the cell containing `radius`.
+struct VelocityHistogram {
+  double radius;
+  double v_min = -4, v_max = 6;
+  std::vector<double> counts;  // per bin
+  double bin_width() const { return (v_max - v_min) / static_cast<double>(counts.size()); }
+};
+
+/// Running mean and standard error of independent batch values.
+struct BatchSeries {
+  std::vector<double> values;
+  double mean() const;
+  double standard_error() const;
+  double lag1_autocorrelation() const;
+};
+
+struct RunSummary {
+  bool steady = false;
+  std::string steady_reason;        // why steady was declared or not
+  double phi = 0, phi_err = 0;      // Phi / Phi00
+  double energy_escape = 0, energy_escape_err = 0;  // energy escape rate / (Phi00 k T0), at infinity
+  double n_emitted = 0, n_escaped = 0, n_absorbed = 0;  // simulated molecules
+  double particle_steps = 0, collisions = 0;
+  double time_transient = 0, time_sampling = 0;  // R0/C0
+  double dt = 0, dt_collision_time = 0;          // step and the shortest sampled collision time
+  double weight = 0;                              // real molecules (n0 R0^3) per simulated one
+  std::size_t cells = 0, molecules_final = 0;
+  double max_separation_over_mfp = 0;             // mean collision partner separation / local l (max over cells)
+  double batches = 0, batch_autocorrelation = 0;
+  double flux_max_deviation = 0;                  // max |4 pi r^2 n u / Phi - 1| over the sampled domain
+  double wall_seconds = 0;
+};
+
+/// Progress callback: phase, simulated time, molecules in the domain, escapes so far, current
+/// Phi/Phi00 and its error (0 if not yet known), fraction done (0..1, or < 0 if unknown).
+struct ProgressInfo {
+  Phase phase;
+  double time, phi, phi_err, fraction;
+  std::size_t molecules;
+  double escaped;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(RunConfig config);
+
+  /// Runs to completion (or until wall time runs out); `progress` is called every few batches.
+  RunSummary run(const std::function<void(const ProgressInfo&)>& progress = {});
+
+  const RunConfig& config() const { return config_; }
+  const ShellMesh& mesh() const { return mesh_; }
+  /// Profile time-averaged over the sampling phase (with per-cell batch errors of n and flux).
+  const Profile& profile() const { return profile_; }
+  const std::vector<double>& flux_error() const { return flux_err_; }
+  const std::vector<double>& density_error() const { return n_err_; }
+  const std::vector<VelocityHistogram>& histograms() const { return histograms_; }
+
+  /// Advances one time step (exposed for tests of the pieces in a running system).
+  void step();
+
+ private:
+  void build_initial_mesh();
+  void adopt_mesh(ShellMesh mesh);
+  void choose_time_step(const Profile* sampled);
+  void inject();
+  void move();
+  void sort();
+  void collide_and_sample();
+  void reset_window();
+  void finish_batch();
+
+  RunConfig config_;
+  KeplerMover mover_;
+  CollideVss collide_;
+  ShellMesh mesh_;
+  Particles parts_, scratch_;
+  std::vector<std::uint32_t> offsets_;  // per sub-cell key: start index after sort
+  std::vector<NtcState> ntc_;
+  std::vector<Engine> streams_;         // one per thread
+  Engine source_stream_;
+  double weight_ = 0, dt_ = 0, dt_collision_time_ = 0, time_ = 0, inject_carry_ = 0;
+  Phase phase_ = Phase::transient;
+  // tallies (simulated molecules)
+  double emitted_ = 0, escaped_ = 0, absorbed_ = 0, escaped_energy_ = 0, collisions_ = 0, particle_steps_ = 0;
+  // window / batch accumulation
+  CellMoments window_, sampling_;
+  double window_escaped_ = 0, window_energy_ = 0, window_time_ = 0;
+  std::vector<double> sep_sum_, sep_count_;
+  BatchSeries phi_batches_, energy_batches_;
+  std::vector<double> n_batch_sum_, n_batch_sq_, flux_batch_sum_, flux_batch_sq_;
+  SteadyStateMonitor monitor_;
+  Profile profile_;
+  std::vector<double> flux_err_, n_err_;
+  std::vector<VelocityHistogram> histograms_;
+  std::vector<std::uint32_t> histogram_cells_;
+};
+
+}  // namespace kinescape::dsmc

@@ -1,0 +1,87 @@
+// The orbit integrator: exact invariants, and the orbit itself against Kepler's laws.
+#include "kinescape/dsmc/kepler_mover.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+using doctest::Approx;
+using kinescape::dsmc::KeplerMover;
+
+namespace {
+constexpr double pi = 3.141592653589793;
+double energy(double gm, double r, double vr, double vt) { return 0.5 * (vr * vr + vt * vt) - gm / r; }
+}  // namespace
+
+TEST_CASE("angular momentum and energy are conserved to round-off over many steps") {
+  const double lambda0 = 10, gm = lambda0 / 2, dt = 3e-4;  // the default step at Kn0 = 1e-3
+  KeplerMover mover{gm};
+  struct Orbit {
+    const char* name;
+    double vr, vt;
+  };
+  // Bound eccentric, near-radial, near-tangential (almost circular) and escaping orbits from r = 1.
+  const Orbit orbits[] = {{"eccentric", 1.2, 1.0}, {"near-radial", 2.5, 1e-7}, {"near-tangential", 1e-6, std::sqrt(gm)},
+                          {"escaping", 2.0, 2.5}};
+  for (const auto& o : orbits) {
+    CAPTURE(o.name);
+    double r = 1, vr = o.vr, vt = o.vt;
+    const double e0 = energy(gm, r, vr, vt), l0 = r * vt;
+    double max_de = 0, max_dl = 0;
+    for (int s = 0; s < 100000 && r >= 1 && r < 100; ++s) {
+      mover.advance(r, vr, vt, dt);
+      max_de = std::max(max_de, std::abs(energy(gm, r, vr, vt) - e0) / std::abs(e0));
+      max_dl = std::max(max_dl, std::abs(r * vt - l0) / l0);
+    }
+    CHECK(max_de < 1e-12);
+    CHECK(max_dl < 1e-13);
+  }
+}
+
+TEST_CASE("the bound orbit's apocentre and radial period follow Kepler") {
+  const double gm = 5, dt = 1e-3;
+  KeplerMover mover{gm};
+  double r = 1, vr = 1.0, vt = 1.5;
+  const double e = energy(gm, r, vr, vt), ang = r * vt;
+  const double a = -gm / (2 * e);                             // semi-major axis
+  const double ecc = std::sqrt(1 + 2 * e * ang * ang / (gm * gm));
+  const double apocentre = a * (1 + ecc), period = 2 * pi * std::sqrt(a * a * a / gm);
+  double r_max = 0, t = 0, t_back = -1;
+  bool outward = true;
+  for (int s = 0; s < 200000; ++s) {
+    const double r_old = r;
+    mover.advance(r, vr, vt, dt);
+    t += dt;
+    r_max = std::max(r_max, r);
+    if (outward && r < r_old) outward = false;
+    // Back through r = 1 moving outward again: one radial period after the start.
+    if (!outward && r_old < 1 && r >= 1) {
+      t_back = t - dt * (r - 1) / (r - r_old);
+      break;
+    }
+  }
+  CHECK(r_max == Approx(apocentre).epsilon(1e-6).scale(0));
+  CHECK(t_back == Approx(period).epsilon(1e-5).scale(0));
+}
+
+TEST_CASE("without gravity molecules fly straight") {
+  KeplerMover mover{0.0};
+  double r = 1, vr = 0.3, vt = 0.8;
+  const double t = 2.5;
+  for (int s = 0; s < 10; ++s) mover.advance(r, vr, vt, t / 10);
+  const double x = 1 + 0.3 * t, y = 0.8 * t;
+  CHECK(r == Approx(std::hypot(x, y)).epsilon(1e-14).scale(0));
+  CHECK(vt == Approx(0.8 / std::hypot(x, y)).epsilon(1e-14).scale(0));
+  CHECK(vr == Approx((x * 0.3 + y * 0.8) / std::hypot(x, y)).epsilon(1e-14).scale(0));
+}
+
+TEST_CASE("large steps are sub-stepped, so the orbit stays accurate") {
+  // One step of a whole quarter period must land where many small steps do.
+  const double gm = 5;
+  KeplerMover mover{gm};
+  double r1 = 1, vr1 = 0.8, vt1 = 2.0, r2 = r1, vr2 = vr1, vt2 = vt1;
+  mover.advance(r1, vr1, vt1, 0.3);
+  for (int s = 0; s < 3000; ++s) mover.advance(r2, vr2, vt2, 1e-4);
+  CHECK(r1 == Approx(r2).epsilon(1e-6).scale(0));
+  CHECK(vr1 == Approx(vr2).epsilon(1e-5).scale(0));
+}

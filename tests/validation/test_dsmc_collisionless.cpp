@@ -1,0 +1,91 @@
+// Free molecular flow (--collisions off) against the analytic collisionless solution.
+#include "kinescape/analytic/collisionless.hpp"
+#include "kinescape/dsmc/simulation.hpp"
+
+#include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+using namespace kinescape;
+
+namespace {
+
+dsmc::RunConfig collisionless_case(double lambda0, double target_error) {
+  dsmc::RunConfig c;
+  c.lambda0 = lambda0;
+  c.kn0 = 1;  // only shapes the mesh here
+  c.r1 = 4;
+  c.collisions = false;
+  c.particles_per_cell = 2000;
+  c.target_error = target_error;
+  c.batch_time = 2;
+  c.seed = 17;
+  c.threads = 2;
+  return c;
+}
+
+/// Volume average of n(r) over the shell [a, b].
+template <class F>
+double shell_average(F n, double a, double b) {
+  using boost::math::quadrature::gauss_kronrod;
+  const double num = gauss_kronrod<double, 31>::integrate([&](double r) { return n(r) * r * r; }, a, b, 10, 1e-12);
+  return num / ((b * b * b - a * a * a) / 3);
+}
+
+/// Fraction of sampled cells whose density lies within 3 standard errors of the analytic value,
+/// and the worst deviation in standard errors.
+template <class F>
+std::pair<double, double> density_agreement(const dsmc::Simulation& sim, F analytic) {
+  const auto& p = sim.profile();
+  const auto& err = sim.density_error();
+  int within = 0, total = 0;
+  double worst = 0;
+  for (std::size_t c = 0; c < p.size(); ++c) {
+    if (!(err[c] > 0)) continue;
+    const double expect = shell_average(analytic, sim.mesh().lo(c), sim.mesh().hi(c));
+    const double z = std::abs(p.n[c] - expect) / err[c];
+    worst = std::max(worst, z);
+    within += z < 3;
+    ++total;
+  }
+  return {static_cast<double>(within) / total, worst};
+}
+
+}  // namespace
+
+TEST_CASE("collisionless escape rate is (1 + lambda0) exp(-lambda0) within 3 sigma") {
+  // Statistical tolerance: 3 batch-mean standard errors (>= 10 batches of 2 R0/C0).
+  for (double lambda0 : {0.0, 2.0, 5.0, 10.0}) {
+    dsmc::Simulation sim(collisionless_case(lambda0, lambda0 < 6 ? 0.01 : 0.05));
+    const auto s = sim.run();
+    const double expect = analytic::collisionless_escape_fraction(lambda0);
+    MESSAGE("lambda0 = ", lambda0, ": Phi/Phi00 = ", s.phi, " +- ", s.phi_err, " (analytic ", expect, ")");
+    CAPTURE(lambda0);
+    REQUIRE(s.steady);
+    CHECK(std::abs(s.phi - expect) < 3 * s.phi_err);
+    CHECK(s.phi_err < 0.05 * expect);
+    // Energy carried to infinity: (2 + lambda0) exp(-lambda0) Phi00 k T0.
+    CHECK(std::abs(s.energy_escape - (2 + lambda0) * std::exp(-lambda0)) < 3 * s.energy_escape_err);
+  }
+}
+
+TEST_CASE("collisionless density at lambda0 = 0 is n0 (1 - sqrt(1 - (R0/r)^2)) / 2") {
+  dsmc::Simulation sim(collisionless_case(0.0, 0.005));
+  REQUIRE(sim.run().steady);
+  const auto [fraction, worst] =
+      density_agreement(sim, [](double r) { return 0.5 * (1 - std::sqrt(1 - 1 / (r * r))); });
+  MESSAGE("cells within 3 sigma: ", 100 * fraction, "%, worst ", worst, " sigma");
+  CHECK(fraction >= 0.95);  // 99.7% expected for Gaussian errors; 0.95 allows for the batch-error scatter
+  CHECK(worst < 5);
+}
+
+TEST_CASE("collisionless density at lambda0 = 5 follows the analytic collisionless module") {
+  dsmc::Simulation sim(collisionless_case(5.0, 0.02));
+  REQUIRE(sim.run().steady);
+  const auto [fraction, worst] =
+      density_agreement(sim, [](double r) { return analytic::collisionless_state(5.0, r).n; });
+  MESSAGE("cells within 3 sigma: ", 100 * fraction, "%, worst ", worst, " sigma");
+  CHECK(fraction >= 0.95);
+  CHECK(worst < 5);
+}
