@@ -14,6 +14,7 @@ namespace po = boost::program_options;
 inline constexpr int exit_ok = 0;
 inline constexpr int exit_bad_input = 2;
 inline constexpr int exit_not_steady = 3;
+inline constexpr int exit_interrupted = 4;  // checkpoint written; rerun with --resume
 
 /// Parses a subcommand's options. Adds --help, --json and --config FILE (INI, same option names;
 /// the command line wins). Unknown options and malformed config lines throw InputError.

@@ -7,8 +7,13 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 namespace kinescape::cli {
@@ -16,6 +21,20 @@ namespace kinescape::cli {
 namespace {
 
 enum class ProgressMode { never, automatic, always };
+
+volatile std::sig_atomic_t stop_requested = 0;
+extern "C" void request_stop(int) { stop_requested = 1; }
+
+/// Atomic checkpoint: write beside, then rename over the previous one.
+void write_checkpoint(const dsmc::Simulation& sim, const std::filesystem::path& path) {
+  const auto tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    sim.save(out);
+    if (!out) throw InputError("cannot write checkpoint '" + tmp + "'");
+  }
+  std::filesystem::rename(tmp, path);
+}
 
 ProgressMode parse_progress(const std::string& s) {
   if (s == "never") return ProgressMode::never;
@@ -89,7 +108,10 @@ int run_run(int argc, char** argv) {
       ("max-batches", po::value<int>()->default_value(d.max_batches), "most sampling batches")
       ("max-transient", po::value<double>()->default_value(0), "simulated time allowed to reach steady state")
       ("vdf-radius", po::value<std::vector<double>>()->composing(), "radius (R0) for a v_par histogram; repeatable")
-      ("progress", po::value<std::string>()->default_value("auto"), "never | auto | always");
+      ("progress", po::value<std::string>()->default_value("auto"), "never | auto | always")
+      ("checkpoint-minutes", po::value<double>()->default_value(10), "checkpoint every N wall minutes (and on SIGINT/SIGTERM)")
+      ("resume", "continue from DIR/checkpoint.bin (same options as the interrupted run)")
+      ("replay", po::value<std::string>(), "take the whole configuration from a previous run.json");
   po::variables_map vm;
   if (!parse(argc, argv,
              "Usage: kinescape run --lambda0 L --kn0 K [--r1 R] [--collisions on|off] [--model hs|vhs|vss]\n"
@@ -97,40 +119,82 @@ int run_run(int argc, char** argv) {
              opts, vm))
     return exit_ok;
   dsmc::RunConfig c;
-  c.lambda0 = required<double>(vm, "lambda0");
-  c.kn0 = required<double>(vm, "kn0");
-  c.r1 = vm["r1"].as<double>();
-  const auto coll = vm["collisions"].as<std::string>();
-  if (coll != "on" && coll != "off") throw InputError("--collisions '" + coll + "' is unknown (accepted: on, off)");
-  c.collisions = coll == "on";
-  c.model = dsmc::parse_collision_model(vm["model"].as<std::string>());
-  c.omega = vm["omega"].as<double>();
-  c.alpha = vm["alpha"].as<double>();
-  c.seed = vm["seed"].as<std::uint64_t>();
-  c.threads = vm["threads"].as<int>();
-  c.target_error = vm["target-error"].as<double>();
-  c.max_time = vm["max-time"].as<double>();
-  c.particles_per_cell = vm["particles-per-cell"].as<double>();
-  c.step_factor = vm["step-factor"].as<double>();
-  c.cell_factor = vm["cell-factor"].as<double>();
-  c.subcells = vm["subcells"].as<int>();
-  c.batch_time = vm["batch-time"].as<double>();
-  c.min_batches = vm["min-batches"].as<int>();
-  c.max_batches = vm["max-batches"].as<int>();
-  c.max_transient = vm["max-transient"].as<double>();
-  if (vm.count("vdf-radius")) c.vdf_radii = vm["vdf-radius"].as<std::vector<double>>();
+  if (vm.count("replay")) {
+    const auto path = vm["replay"].as<std::string>();
+    std::ifstream in(path);
+    if (!in) throw InputError("--replay file '" + path + "' cannot be read");
+    try {
+      c = dsmc::RunConfig::from_json(nlohmann::json::parse(in).at("config"));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("--replay file '" + path + "' is not a kinescape run.json: " + e.what());
+    }
+  } else {
+    c.lambda0 = required<double>(vm, "lambda0");
+    c.kn0 = required<double>(vm, "kn0");
+    c.r1 = vm["r1"].as<double>();
+    const auto coll = vm["collisions"].as<std::string>();
+    if (coll != "on" && coll != "off") throw InputError("--collisions '" + coll + "' is unknown (accepted: on, off)");
+    c.collisions = coll == "on";
+    c.model = dsmc::parse_collision_model(vm["model"].as<std::string>());
+    c.omega = vm["omega"].as<double>();
+    c.alpha = vm["alpha"].as<double>();
+    c.seed = vm["seed"].as<std::uint64_t>();
+    c.threads = vm["threads"].as<int>();
+    c.target_error = vm["target-error"].as<double>();
+    c.max_time = vm["max-time"].as<double>();
+    c.particles_per_cell = vm["particles-per-cell"].as<double>();
+    c.step_factor = vm["step-factor"].as<double>();
+    c.cell_factor = vm["cell-factor"].as<double>();
+    c.subcells = vm["subcells"].as<int>();
+    c.batch_time = vm["batch-time"].as<double>();
+    c.min_batches = vm["min-batches"].as<int>();
+    c.max_batches = vm["max-batches"].as<int>();
+    c.max_transient = vm["max-transient"].as<double>();
+    if (vm.count("vdf-radius")) c.vdf_radii = vm["vdf-radius"].as<std::vector<double>>();
+  }
+  const double checkpoint_minutes = vm["checkpoint-minutes"].as<double>();
+  require_positive("checkpoint-minutes", checkpoint_minutes);
   const ProgressMode mode = parse_progress(vm["progress"].as<std::string>());
   const std::string out = vm["out"].as<std::string>();
 
   dsmc::Simulation sim(c);
+  namespace fs = std::filesystem;
+  fs::create_directories(out);
+  const fs::path checkpoint = fs::path(out) / "checkpoint.bin";
+  if (vm.count("resume")) {
+    std::ifstream in(checkpoint, std::ios::binary);
+    if (!in) throw InputError("--resume: no checkpoint at '" + checkpoint.string() + "'");
+    sim.load(in);
+    std::cerr << "kinescape run: resumed from " << checkpoint.string() << '\n';
+  }
   const auto& rc = sim.config();
   std::cerr << "kinescape run: lambda0 = " << rc.lambda0 << ", Kn0 = " << rc.kn0 << ", R1 = " << rc.r1
             << ", model = " << dsmc::to_string(rc.model) << ", collisions = " << (rc.collisions ? "on" : "off")
             << ", seed = " << rc.seed << ", threads = " << rc.threads << ", cells = " << sim.mesh().cells() << '\n';
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  using clock = std::chrono::steady_clock;
+  auto last_checkpoint = clock::now();
   dsmc::RunSummary s;
   {
     ProgressPrinter printer(mode);
-    s = sim.run([&](const dsmc::ProgressInfo& p) { printer(p); });
+    dsmc::RunHooks hooks;
+    hooks.progress = [&](const dsmc::ProgressInfo& p) { printer(p); };
+    hooks.interrupt = [&] {
+      if (stop_requested) return true;
+      if (clock::now() - last_checkpoint > std::chrono::duration<double>(60 * checkpoint_minutes)) {
+        write_checkpoint(sim, checkpoint);
+        last_checkpoint = clock::now();
+      }
+      return false;
+    };
+    s = sim.run(hooks);
+  }
+  if (sim.interrupted()) {
+    write_checkpoint(sim, checkpoint);
+    std::cerr << "kinescape run: interrupted; state saved to " << checkpoint.string()
+              << " (continue with the same command and --resume)\n";
+    return exit_interrupted;
   }
   io::write_run_outputs(out, sim, s);
   std::fprintf(stderr,
@@ -141,6 +205,7 @@ int run_run(int argc, char** argv) {
                s.dt, std::isfinite(s.dt_collision_time) ? s.dt / s.dt_collision_time : 0.0, s.dt_collision_time,
                s.cells, s.weight, s.steady_reason.c_str(), s.phi, s.phi_err, s.batches, s.batch_autocorrelation,
                s.wall_seconds, s.particle_steps, 1e9 * s.wall_seconds / std::max(1.0, s.particle_steps));
+  fs::remove(checkpoint);
   std::cout << out << "/run.json\n";
   return s.steady ? exit_ok : exit_not_steady;
 }

@@ -15,3 +15,9 @@ file(GLOB cli_case_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/cases_*.cma
 foreach(f IN LISTS cli_case_files)
   include(${f})
 endforeach()
+
+# Checkpoint and --resume: byte-identical outputs.
+add_test(NAME cli/resume_is_byte_identical
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/resume_identical.sh $<TARGET_FILE:kinescape_cli>
+                 ${CMAKE_CURRENT_BINARY_DIR}/resume_identical)
+set_tests_properties(cli/resume_is_byte_identical PROPERTIES LABELS validation)

@@ -11,6 +11,10 @@ using kinescape::dsmc::KeplerMover;
 namespace {
 constexpr double pi = 3.141592653589793;
 double energy(double gm, double r, double vr, double vt) { return 0.5 * (vr * vr + vt * vt) - gm / r; }
+/// One step of the mover on (r, v_r, v_t), the tangential speed following the returned scale.
+void advance(const KeplerMover& mover, double& r, double& vr, double& vt, double dt) {
+  vt *= mover.advance(r, vr, vt * vt, dt);
+}
 }  // namespace
 
 TEST_CASE("angular momentum and energy are conserved to round-off over many steps") {
@@ -29,7 +33,7 @@ TEST_CASE("angular momentum and energy are conserved to round-off over many step
     const double e0 = energy(gm, r, vr, vt), l0 = r * vt;
     double max_de = 0, max_dl = 0;
     for (int s = 0; s < 100000 && r >= 1 && r < 100; ++s) {
-      mover.advance(r, vr, vt, dt);
+      advance(mover, r, vr, vt, dt);
       max_de = std::max(max_de, std::abs(energy(gm, r, vr, vt) - e0) / std::abs(e0));
       max_dl = std::max(max_dl, std::abs(r * vt - l0) / l0);
     }
@@ -50,7 +54,7 @@ TEST_CASE("the bound orbit's apocentre and radial period follow Kepler") {
   bool outward = true;
   for (int s = 0; s < 200000; ++s) {
     const double r_old = r;
-    mover.advance(r, vr, vt, dt);
+    advance(mover, r, vr, vt, dt);
     t += dt;
     r_max = std::max(r_max, r);
     if (outward && r < r_old) outward = false;
@@ -68,7 +72,7 @@ TEST_CASE("without gravity molecules fly straight") {
   KeplerMover mover{0.0};
   double r = 1, vr = 0.3, vt = 0.8;
   const double t = 2.5;
-  for (int s = 0; s < 10; ++s) mover.advance(r, vr, vt, t / 10);
+  for (int s = 0; s < 10; ++s) advance(mover, r, vr, vt, t / 10);
   const double x = 1 + 0.3 * t, y = 0.8 * t;
   CHECK(r == Approx(std::hypot(x, y)).epsilon(1e-14).scale(0));
   CHECK(vt == Approx(0.8 / std::hypot(x, y)).epsilon(1e-14).scale(0));
@@ -80,8 +84,8 @@ TEST_CASE("large steps are sub-stepped, so the orbit stays accurate") {
   const double gm = 5;
   KeplerMover mover{gm};
   double r1 = 1, vr1 = 0.8, vt1 = 2.0, r2 = r1, vr2 = vr1, vt2 = vt1;
-  mover.advance(r1, vr1, vt1, 0.3);
-  for (int s = 0; s < 3000; ++s) mover.advance(r2, vr2, vt2, 1e-4);
+  advance(mover, r1, vr1, vt1, 0.3);
+  for (int s = 0; s < 3000; ++s) advance(mover, r2, vr2, vt2, 1e-4);
   CHECK(r1 == Approx(r2).epsilon(1e-6).scale(0));
   CHECK(vr1 == Approx(vr2).epsilon(1e-5).scale(0));
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Time-averaged velocity moments per cell, and the macroscopic profile derived from them
 // (DESIGN.md section 4): n, u, T_par, T_perp, T, Mach, heat flux q, number flux.
+#include "kinescape/dsmc/particles.hpp"
 #include "kinescape/dsmc/shell_mesh.hpp"
 
 #include <cstdint>
@@ -14,13 +15,24 @@ struct CellMoments {
   std::uint64_t steps = 0;
 
   void reset(std::uint32_t cells);
-  void add(std::uint32_t c, double v_r, double v_t2) {
-    s0[c] += 1;
-    vr[c] += v_r;
-    vr2[c] += v_r * v_r;
-    vr3[c] += v_r * v_r * v_r;
-    vt2[c] += v_t2;
-    vr_vt2[c] += v_r * v_t2;
+  /// Adds molecules [begin, end) of cell c (sums kept in registers, then stored once).
+  void add_cell(std::uint32_t c, const Particles& p, std::uint32_t begin, std::uint32_t end) {
+    double a0 = 0, a1 = 0, a2 = 0, a3 = 0, b2 = 0, ab = 0;
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const double v = p.vr[i], t2 = p.vt1[i] * p.vt1[i] + p.vt2[i] * p.vt2[i];
+      a0 += 1;
+      a1 += v;
+      a2 += v * v;
+      a3 += v * v * v;
+      b2 += t2;
+      ab += v * t2;
+    }
+    s0[c] += a0;
+    vr[c] += a1;
+    vr2[c] += a2;
+    vr3[c] += a3;
+    vt2[c] += b2;
+    vr_vt2[c] += ab;
   }
   void merge(const CellMoments& other);
 };

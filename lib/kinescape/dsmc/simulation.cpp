@@ -90,8 +90,13 @@ void Simulation::adopt_mesh(ShellMesh mesh) {
   mesh_ = std::move(mesh);
   const std::uint32_t cells = mesh_.cells();
   ntc_.assign(cells, NtcState{collide_.sigma_g(4.0)});
-  for (std::size_t i = 0; i < parts_.size(); ++i) parts_.cell[i] = mesh_.find(parts_.r[i]);
+  key_.resize(parts_.size());
+  for (std::size_t i = 0; i < parts_.size(); ++i) {
+    parts_.cell[i] = mesh_.find(parts_.r[i]);
+    key_[i] = sort_key(parts_.cell[i], parts_.r[i]);
+  }
   window_.reset(cells);
+  last_window_.reset(cells);
   sampling_.reset(cells);
   sep_sum_.assign(cells, 0.0);
   sep_count_.assign(cells, 0.0);
@@ -137,9 +142,9 @@ void Simulation::inject() {
   for (std::size_t k = 0; k < count; ++k) {
     auto v = emit_velocity(source_stream_);
     // Emitted at a uniformly random instant of the step, so no artificial layer forms at R0.
-    double r = 1.0, vr = v.vr, vt = std::sqrt(v.vt1 * v.vt1 + v.vt2 * v.vt2);
-    const double vt_old = vt;
-    mover_.advance(r, vr, vt, uniform_open(source_stream_) * dt_);
+    double r = 1.0, vr = v.vr;
+    const double scale = mover_.advance(r, vr, v.vt1 * v.vt1 + v.vt2 * v.vt2, uniform_open(source_stream_) * dt_);
+    double vt = std::sqrt(v.vt1 * v.vt1 + v.vt2 * v.vt2) * scale;
     const Fate fate = apply_boundaries(r, vr, vt, mesh_.r1(), mover_.gm);
     emitted_ += 1;
     if (fate == Fate::absorbed) {
@@ -154,8 +159,12 @@ void Simulation::inject() {
       window_energy_ += e;
       continue;
     }
-    const double scale = vt_old > 0 ? vt / vt_old : 0.0;
-    parts_.push_back(r, vr, v.vt1 * scale, v.vt2 * scale, mesh_.locate(r, 0));
+    // A reflection at R1 rescales v_t once more (to the mirrored radius).
+    const double vt_emitted = std::sqrt(v.vt1 * v.vt1 + v.vt2 * v.vt2);
+    const double f = vt_emitted > 0 ? vt / vt_emitted : 0.0;
+    const std::uint32_t c = mesh_.locate(r, 0);
+    parts_.push_back(r, vr, v.vt1 * f, v.vt2 * f, c);
+    key_.push_back(sort_key(c, r));
   }
 }
 
@@ -169,9 +178,20 @@ void Simulation::move() {
     const auto [begin, end] = chunk(n, T, t);
     for (std::size_t i = begin; i < end; ++i) {
       double r = parts_.r[i], vr = parts_.vr[i];
-      const double vt_old = std::sqrt(parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i]);
-      double vt = vt_old;
-      mover_.advance(r, vr, vt, dt_);
+      const double vt2 = parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i];
+      double scale = mover_.advance(r, vr, vt2, dt_);
+      if (r >= 1 && r < r1) {  // the common case: still inside the domain
+        parts_.r[i] = r;
+        parts_.vr[i] = vr;
+        parts_.vt1[i] *= scale;
+        parts_.vt2[i] *= scale;
+        const std::uint32_t c = mesh_.locate(r, parts_.cell[i]);
+        parts_.cell[i] = c;
+        key_[i] = sort_key(c, r);
+        continue;
+      }
+      double vt = std::sqrt(vt2) * scale;
+      const double vt_moved = vt;
       const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
       if (fate != Fate::stays) {
         if (fate == Fate::escaped) {
@@ -180,15 +200,17 @@ void Simulation::move() {
         } else {
           abs[t] += 1;
         }
-        parts_.cell[i] = dead;
+        key_[i] = dead;
         continue;
       }
-      const double scale = vt_old > 0 ? vt / vt_old : 0.0;
+      if (vt_moved > 0) scale *= vt / vt_moved;  // reflected at R1: v_t follows the mirrored radius
       parts_.r[i] = r;
       parts_.vr[i] = vr;
       parts_.vt1[i] *= scale;
       parts_.vt2[i] *= scale;
-      parts_.cell[i] = mesh_.locate(r, parts_.cell[i]);
+      const std::uint32_t c = mesh_.locate(r, parts_.cell[i]);
+      parts_.cell[i] = c;
+      key_[i] = sort_key(c, r);
     }
   }
   for (int t = 0; t < T; ++t) {
@@ -202,28 +224,19 @@ void Simulation::move() {
 }
 
 void Simulation::sort() {
-  // Stable counting sort by (cell, sub-cell); dead molecules drop out. Sub-cells keep collision
-  // partners close and the order within a cell nearly radial.
+  // Stable counting sort by (cell, sub-cell) key, computed where molecules moved; dead molecules
+  // (key `dead`) drop out. Sub-cells keep collision partners close and the order within a cell
+  // nearly radial.
   const int T = config_.threads;
-  const auto S = static_cast<std::uint32_t>(config_.subcells);
-  const std::uint32_t keys = mesh_.cells() * S;
+  const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
   const std::size_t n = parts_.size();
-  std::vector<std::uint32_t> key(n);
-  std::vector<std::vector<std::uint32_t>> hist(T, std::vector<std::uint32_t>(keys + 1, 0));
+  hist_.resize(T);
 #pragma omp parallel for schedule(static, 1) num_threads(T)
   for (int t = 0; t < T; ++t) {
     const auto [begin, end] = chunk(n, T, t);
-    auto& h = hist[t];
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::uint32_t c = parts_.cell[i];
-      std::uint32_t k = keys;
-      if (c != dead) {
-        const double frac = (parts_.r[i] - mesh_.lo(c)) / (mesh_.hi(c) - mesh_.lo(c));
-        k = c * S + std::min(S - 1, static_cast<std::uint32_t>(std::max(0.0, frac) * S));
-      }
-      key[i] = k;
-      ++h[k];
-    }
+    auto& h = hist_[t];
+    h.assign(keys + 1, 0);
+    for (std::size_t i = begin; i < end; ++i) ++h[std::min(key_[i], keys)];
   }
   // Exclusive prefix over (key, chunk) so each chunk scatters into its own slots: deterministic.
   std::uint32_t running = 0;
@@ -231,8 +244,8 @@ void Simulation::sort() {
   for (std::uint32_t k = 0; k <= keys; ++k) {
     offsets_[k] = running;
     for (int t = 0; t < T; ++t) {
-      const std::uint32_t c = hist[t][k];
-      hist[t][k] = running;
+      const std::uint32_t c = hist_[t][k];
+      hist_[t][k] = running;
       running += c;
     }
   }
@@ -241,10 +254,10 @@ void Simulation::sort() {
 #pragma omp parallel for schedule(static, 1) num_threads(T)
   for (int t = 0; t < T; ++t) {
     const auto [begin, end] = chunk(n, T, t);
-    auto& h = hist[t];
+    auto& h = hist_[t];
     for (std::size_t i = begin; i < end; ++i) {
-      const std::uint32_t k = key[i];
-      if (k == keys) continue;
+      const std::uint32_t k = key_[i];
+      if (k >= keys) continue;
       const std::uint32_t j = h[k]++;
       scratch_.r[j] = parts_.r[i];
       scratch_.vr[j] = parts_.vr[i];
@@ -254,6 +267,7 @@ void Simulation::sort() {
     }
   }
   std::swap(parts_, scratch_);
+  key_.resize(live);
 }
 
 void Simulation::collide_and_sample() {
@@ -288,8 +302,7 @@ void Simulation::collide_and_sample() {
         coll[t] += n;
         if (sampling) sep_count_[c] += n;
       }
-      for (std::uint32_t i = begin; i < end; ++i)
-        window_.add(c, parts_.vr[i], parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i]);
+      window_.add_cell(c, parts_, begin, end);
     }
   }
   for (int t = 0; t < T; ++t) collisions_ += coll[t];
@@ -375,53 +388,9 @@ std::function<double(double)> sampled_density(const Profile& p) {
 
 }  // namespace
 
-RunSummary Simulation::run(const std::function<void(const ProgressInfo&)>& progress) {
-  using clock = std::chrono::steady_clock;
-  const auto start = clock::now();
-  const auto wall = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
-  const auto out_of_time = [&] { return config_.max_time > 0 && wall() > config_.max_time; };
-  RunSummary s;
-  // Transient: the front of the expanding gas must at least have crossed the domain once.
-  const double min_transient = 2 + (config_.r1 - 1);
-  const double sub_time = config_.batch_time / static_cast<double>(subwindows_per_window);
-  bool remeshed = false;
-  SteadyVerdict verdict;
-  CellMoments last_window;
-  last_window.reset(mesh_.cells());
-  reset_window();
-  while (true) {
-    step();
-    if (window_time_ < sub_time) continue;
-    const Profile sub = make_profile(mesh_, window_, weight_);
-    monitor_.add({window_time_, window_escaped_, group_fluxes(sub, config_.r1, flux_groups)});
-    last_window.merge(window_);
-    reset_window();
-    if (!monitor_.window_complete()) continue;
-    verdict = monitor_.verdict();
-    if (progress) progress({Phase::transient, time_, verdict.phi, 0, -1, parts_.size(), escaped_});
-    if (time_ >= min_transient && verdict.steady) {
-      if (remeshed) break;
-      // One re-adaptation of the mesh (and step) to the sampled density, then prove steadiness again.
-      const Profile sampled = make_profile(mesh_, last_window, weight_);
-      MeshRules rules;
-      rules.lambda0 = config_.lambda0;
-      rules.kn0 = config_.kn0;
-      rules.r1 = config_.r1;
-      rules.mfp_fraction = config_.cell_factor;
-      adopt_mesh(ShellMesh::build(rules, sampled_density(sampled), [](double) { return 1.0; }));
-      choose_time_step(&sampled);
-      monitor_.clear();
-      remeshed = true;
-    }
-    last_window.reset(mesh_.cells());
-    if (time_ > config_.max_transient || out_of_time()) break;
-  }
-  s.time_transient = time_;
-  s.steady = verdict.steady && remeshed;
-  s.steady_reason = (s.steady ? "steady: " : "NOT steady: ") + verdict.describe();
-  s.flux_max_deviation = verdict.max_flux_deviation;
-
-  // Sampling in batches.
+void Simulation::end_transient() {
+  transient_steady_ = verdict_.steady && remeshed_;
+  transient_time_ = time_;
   phase_ = Phase::sampling;
   const std::uint32_t cells = mesh_.cells();
   sampling_.reset(cells);
@@ -430,28 +399,97 @@ RunSummary Simulation::run(const std::function<void(const ProgressInfo&)>& progr
   flux_batch_sum_.assign(cells, 0);
   flux_batch_sq_.assign(cells, 0);
   reset_window();
-  const double t0 = time_;
-  if (s.steady) {
-    while (true) {
-      step();
-      if (window_time_ < config_.batch_time) continue;
-      finish_batch();
-      const auto nb = static_cast<int>(phi_batches_.values.size());
-      const double phi = phi_batches_.mean(), err = phi_batches_.standard_error();
-      if (progress) {
-        const double fraction = nb >= config_.min_batches && phi > 0 && std::isfinite(err)
-                                    ? std::min(1.0, std::pow(config_.target_error * phi / err, 2))
-                                    : static_cast<double>(nb) / config_.min_batches;
-        progress({Phase::sampling, time_, phi, err, fraction, parts_.size(), escaped_});
-      }
-      if (nb >= config_.min_batches && phi > 0 && err <= config_.target_error * phi) break;
-      if (nb >= config_.max_batches || out_of_time()) break;
+  if (!transient_steady_) phase_ = Phase::done;
+}
+
+bool Simulation::advance_transient() {
+  step();
+  const double sub_time = config_.batch_time / static_cast<double>(subwindows_per_window);
+  if (window_time_ < sub_time) return false;
+  const Profile sub = make_profile(mesh_, window_, weight_);
+  monitor_.add({window_time_, window_escaped_, group_fluxes(sub, config_.r1, flux_groups)});
+  last_window_.merge(window_);
+  reset_window();
+  if (!monitor_.window_complete()) return true;
+  verdict_ = monitor_.verdict();
+  // The front of the expanding gas must at least have crossed the domain once.
+  const double min_transient = 2 + (config_.r1 - 1);
+  if (time_ >= min_transient && verdict_.steady) {
+    if (remeshed_) {
+      end_transient();
+      return true;
+    }
+    // One re-adaptation of the mesh (and step) to the sampled density, then prove steadiness again.
+    const Profile sampled = make_profile(mesh_, last_window_, weight_);
+    MeshRules rules;
+    rules.lambda0 = config_.lambda0;
+    rules.kn0 = config_.kn0;
+    rules.r1 = config_.r1;
+    rules.mfp_fraction = config_.cell_factor;
+    adopt_mesh(ShellMesh::build(rules, sampled_density(sampled), [](double) { return 1.0; }));
+    choose_time_step(&sampled);
+    monitor_.clear();
+    remeshed_ = true;
+  }
+  last_window_.reset(mesh_.cells());
+  if (time_ > config_.max_transient) end_transient();
+  return true;
+}
+
+bool Simulation::advance_sampling() {
+  step();
+  if (window_time_ < config_.batch_time) return false;
+  finish_batch();
+  const auto nb = static_cast<int>(phi_batches_.values.size());
+  const double phi = phi_batches_.mean(), err = phi_batches_.standard_error();
+  if ((nb >= config_.min_batches && phi > 0 && err <= config_.target_error * phi) || nb >= config_.max_batches)
+    phase_ = Phase::done;
+  return true;
+}
+
+ProgressInfo Simulation::progress_info() const {
+  if (phase_ == Phase::transient) return {phase_, time_, verdict_.phi, 0, -1, parts_.size(), escaped_};
+  const auto nb = static_cast<int>(phi_batches_.values.size());
+  const double phi = phi_batches_.mean(), err = phi_batches_.standard_error();
+  const double fraction = nb >= config_.min_batches && phi > 0 && std::isfinite(err)
+                              ? std::min(1.0, std::pow(config_.target_error * phi / err, 2))
+                              : static_cast<double>(nb) / config_.min_batches;
+  return {phase_, time_, phi, nb >= 2 ? err : 0.0, fraction, parts_.size(), escaped_};
+}
+
+RunSummary Simulation::run(const RunHooks& hooks) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const auto wall = [&] { return wall_before_ + std::chrono::duration<double>(clock::now() - start).count(); };
+  interrupted_ = false;
+  while (phase_ != Phase::done) {
+    const bool boundary = phase_ == Phase::transient ? advance_transient() : advance_sampling();
+    if (!boundary) continue;
+    if (hooks.progress) hooks.progress(progress_info());
+    if (config_.max_time > 0 && wall() > config_.max_time) {
+      if (phase_ == Phase::transient) end_transient();
+      phase_ = Phase::done;
+      out_of_time_ = true;
+    }
+    if (phase_ != Phase::done && hooks.interrupt && hooks.interrupt()) {
+      wall_before_ = wall();
+      interrupted_ = true;
+      return {};
     }
   }
-  s.time_sampling = time_ - t0;
-  phase_ = Phase::done;
+  wall_before_ = wall();
+  return summary();
+}
 
-  // Results.
+RunSummary Simulation::summary() {
+  RunSummary s;
+  s.time_transient = transient_time_;
+  s.steady = transient_steady_;
+  s.steady_reason = (s.steady ? "steady: " : "NOT steady: ") + verdict_.describe() +
+                    (out_of_time_ ? " (stopped by --max-time)" : "");
+  s.flux_max_deviation = verdict_.max_flux_deviation;
+  s.time_sampling = time_ - transient_time_;
+  const std::uint32_t cells = mesh_.cells();
   profile_ = make_profile(mesh_, sampling_, weight_);
   const double nb = static_cast<double>(phi_batches_.values.size());
   flux_err_.assign(cells, 0);
@@ -484,7 +522,7 @@ RunSummary Simulation::run(const std::function<void(const ProgressInfo&)>& progr
     if (sep_count_[c] > 0 && profile_.n[c] > 0)
       s.max_separation_over_mfp =
           std::max(s.max_separation_over_mfp, sep_sum_[c] / sep_count_[c] / (config_.kn0 / profile_.n[c]));
-  s.wall_seconds = wall();
+  s.wall_seconds = wall_before_;
   return s;
 }
 

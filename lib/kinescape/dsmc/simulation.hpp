@@ -12,6 +12,7 @@
 #include "kinescape/dsmc/shell_mesh.hpp"
 #include "kinescape/dsmc/steady_state.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -63,12 +64,26 @@ struct ProgressInfo {
   double escaped;
 };
 
+/// Called at every sub-window / batch boundary of a run.
+struct RunHooks {
+  std::function<void(const ProgressInfo&)> progress;
+  /// Returns true to stop the run now (e.g. a signal): the state is then complete for save().
+  std::function<bool()> interrupt;
+};
+
 class Simulation {
  public:
   explicit Simulation(RunConfig config);
 
-  /// Runs to completion (or until wall time runs out); `progress` is called every few batches.
-  RunSummary run(const std::function<void(const ProgressInfo&)>& progress = {});
+  /// Runs to completion (steady state, then sampling to the target error or max-batches), or until
+  /// --max-time; returns early, with interrupted() set, when hooks.interrupt() says so.
+  RunSummary run(const RunHooks& hooks = {});
+  bool interrupted() const { return interrupted_; }
+
+  /// Checkpoint: the complete state between two steps, binary. load() checks that the checkpoint
+  /// belongs to this configuration (InputError otherwise); run() then continues exactly where it was.
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
 
   const RunConfig& config() const { return config_; }
   const ShellMesh& mesh() const { return mesh_; }
@@ -88,9 +103,19 @@ class Simulation {
   void inject();
   void move();
   void sort();
+  std::uint32_t sort_key(std::uint32_t cell, double r) const {
+    const auto S = static_cast<std::uint32_t>(config_.subcells);
+    const double frac = (r - mesh_.lo(cell)) / (mesh_.hi(cell) - mesh_.lo(cell));
+    return cell * S + std::min(S - 1, static_cast<std::uint32_t>(std::max(0.0, frac) * S));
+  }
   void collide_and_sample();
   void reset_window();
   void finish_batch();
+  bool advance_transient();  // one step; true at a sub-window boundary
+  bool advance_sampling();   // one step; true at a batch boundary
+  void end_transient();
+  ProgressInfo progress_info() const;
+  RunSummary summary();
 
   RunConfig config_;
   KeplerMover mover_;
@@ -98,6 +123,8 @@ class Simulation {
   ShellMesh mesh_;
   Particles parts_, scratch_;
   std::vector<std::uint32_t> offsets_;  // per sub-cell key: start index after sort
+  std::vector<std::uint32_t> key_;      // per molecule: cell * subcells + sub-cell, or dead
+  std::vector<std::vector<std::uint32_t>> hist_;  // per chunk: key counts (sort scratch)
   std::vector<NtcState> ntc_;
   std::vector<Engine> streams_;         // one per thread
   Engine source_stream_;
@@ -112,6 +139,10 @@ class Simulation {
   BatchSeries phi_batches_, energy_batches_;
   std::vector<double> n_batch_sum_, n_batch_sq_, flux_batch_sum_, flux_batch_sq_;
   SteadyStateMonitor monitor_;
+  SteadyVerdict verdict_;
+  CellMoments last_window_;  // the current steadiness window (for the re-adaptation)
+  bool remeshed_ = false, transient_steady_ = false, out_of_time_ = false, interrupted_ = false;
+  double transient_time_ = 0, wall_before_ = 0;
   Profile profile_;
   std::vector<double> flux_err_, n_err_;
   std::vector<VelocityHistogram> histograms_;

@@ -5,6 +5,7 @@
 // (flux) and from Poisson counting (escapes), so rare escape at large lambda0 is not mistaken for
 // a converged zero.
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <string>
 #include <vector>
@@ -36,6 +37,18 @@ class SteadyStateMonitor {
   /// Verdict on the last two complete windows (steady = false until two exist).
   SteadyVerdict verdict() const;
   void clear() { subs_.clear(); }
+  /// Checkpoint I/O with a Writer or Reader (see checkpoint.cpp).
+  template <class IO>
+  void serialize(IO& io) {
+    std::uint64_t n = subs_.size();
+    io.pod(n);
+    subs_.resize(n);
+    for (auto& s : subs_) {
+      io.pod(s.time);
+      io.pod(s.escaped);
+      io.vec(s.group_flux);
+    }
+  }
 
  private:
   std::size_t per_window_;
