@@ -46,7 +46,9 @@ ProgressMode parse_progress(const std::string& s) {
 /// Progress on stderr: redrawn in place on a terminal, otherwise a plain line about every 10%.
 class ProgressPrinter {
  public:
-  explicit ProgressPrinter(ProgressMode mode) : tty_(isatty(2) != 0), on_(mode == ProgressMode::always || (mode == ProgressMode::automatic)) {}
+  /// auto: only on a terminal (redrawn in place); always: also into logs, a plain line about every 10%.
+  explicit ProgressPrinter(ProgressMode mode)
+      : tty_(isatty(2) != 0), on_(mode == ProgressMode::always || (mode == ProgressMode::automatic && tty_)) {}
   void operator()(const dsmc::ProgressInfo& p) {
     if (!on_) return;
     char line[256];
@@ -94,7 +96,7 @@ int run_run(int argc, char** argv) {
       ("model", po::value<std::string>()->default_value("hs"), "collision model: hs | vhs | vss")
       ("omega", po::value<double>()->default_value(0.5), "VHS/VSS viscosity exponent [0.5, 1]")
       ("alpha", po::value<double>()->default_value(1.0), "VSS scattering exponent [1, 2]")
-      ("seed", po::value<std::uint64_t>()->default_value(1), "random seed")
+      ("seed", po::value<long long>()->default_value(1), "random seed (>= 0)")
       ("threads", po::value<int>()->default_value(1), "threads (results reproducible per seed and thread count)")
       ("out", po::value<std::string>()->default_value("out"), "output directory")
       ("target-error", po::value<double>()->default_value(d.target_error), "stop when sigma(Phi)/Phi <= E")
@@ -120,6 +122,10 @@ int run_run(int argc, char** argv) {
     return exit_ok;
   dsmc::RunConfig c;
   if (vm.count("replay")) {
+    for (const auto& [name, value] : vm)
+      if (!value.defaulted() && name != "replay" && name != "out" && name != "progress" && name != "json" &&
+          name != "checkpoint-minutes" && name != "resume" && name != "config")
+        throw InputError("--" + name + " cannot be combined with --replay (the configuration comes from the file)");
     const auto path = vm["replay"].as<std::string>();
     std::ifstream in(path);
     if (!in) throw InputError("--replay file '" + path + "' cannot be read");
@@ -138,7 +144,9 @@ int run_run(int argc, char** argv) {
     c.model = dsmc::parse_collision_model(vm["model"].as<std::string>());
     c.omega = vm["omega"].as<double>();
     c.alpha = vm["alpha"].as<double>();
-    c.seed = vm["seed"].as<std::uint64_t>();
+    const long long seed = vm["seed"].as<long long>();
+    if (seed < 0) throw InputError("seed = " + std::to_string(seed) + " is out of range (accepted: seed >= 0)");
+    c.seed = static_cast<std::uint64_t>(seed);
     c.threads = vm["threads"].as<int>();
     c.target_error = vm["target-error"].as<double>();
     c.max_time = vm["max-time"].as<double>();
@@ -159,7 +167,9 @@ int run_run(int argc, char** argv) {
 
   dsmc::Simulation sim(c);
   namespace fs = std::filesystem;
-  fs::create_directories(out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw InputError("--out '" + out + "' cannot be created: " + ec.message());
   const fs::path checkpoint = fs::path(out) / "checkpoint.bin";
   if (vm.count("resume")) {
     std::ifstream in(checkpoint, std::ios::binary);
@@ -197,16 +207,24 @@ int run_run(int argc, char** argv) {
     return exit_interrupted;
   }
   io::write_run_outputs(out, sim, s);
+  if (std::isfinite(s.dt_collision_time))
+    std::fprintf(stderr, "kinescape run: dt = %.4g R0/C0 = %.3g of the shortest sampled collision time %.4g\n", s.dt,
+                 s.dt / s.dt_collision_time, s.dt_collision_time);
+  else
+    std::fprintf(stderr, "kinescape run: dt = %.4g R0/C0 (collisionless: a thermal molecule crosses the first cell in "
+                 "about 1/step-factor steps)\n", s.dt);
   std::fprintf(stderr,
-               "kinescape run: dt = %.4g R0/C0 = %.3g of the shortest collision time %.4g; %zu cells; weight %.4g\n"
+               "kinescape run: %zu cells; weight %.4g n0 R0^3 per simulated molecule\n"
                "kinescape run: %s\n"
                "kinescape run: Phi/Phi00 = %.6g +- %.2g (%.0f batches, lag-1 autocorrelation %.2f); wall %.1f s; "
                "%.3g particle-steps (%.1f ns each)\n",
-               s.dt, std::isfinite(s.dt_collision_time) ? s.dt / s.dt_collision_time : 0.0, s.dt_collision_time,
                s.cells, s.weight, s.steady_reason.c_str(), s.phi, s.phi_err, s.batches, s.batch_autocorrelation,
                s.wall_seconds, s.particle_steps, 1e9 * s.wall_seconds / std::max(1.0, s.particle_steps));
   fs::remove(checkpoint);
-  std::cout << out << "/run.json\n";
+  if (vm.count("json"))
+    std::cout << io::run_record(sim, s).dump(2) << '\n';
+  else
+    std::cout << out << "/run.json\n";
   return s.steady ? exit_ok : exit_not_steady;
 }
 

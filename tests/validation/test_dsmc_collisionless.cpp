@@ -11,11 +11,13 @@ using namespace kinescape;
 
 namespace {
 
-dsmc::RunConfig collisionless_case(double lambda0, double target_error) {
+/// Escape is decided by the sign of the energy, so a small domain serves the escape-rate check;
+/// the profiles are checked out to r = 4.
+dsmc::RunConfig collisionless_case(double lambda0, double target_error, double r1 = 4) {
   dsmc::RunConfig c;
   c.lambda0 = lambda0;
   c.kn0 = 1;  // only shapes the mesh here
-  c.r1 = 4;
+  c.r1 = r1;
   c.collisions = false;
   c.particles_per_cell = 2000;
   c.target_error = target_error;
@@ -57,7 +59,7 @@ std::pair<double, double> density_agreement(const dsmc::Simulation& sim, F analy
 TEST_CASE("collisionless escape rate is (1 + lambda0) exp(-lambda0) within 3 sigma") {
   // Statistical tolerance: 3 batch-mean standard errors (>= 10 batches of 2 R0/C0).
   for (double lambda0 : {0.0, 2.0, 5.0, 10.0}) {
-    dsmc::Simulation sim(collisionless_case(lambda0, lambda0 < 6 ? 0.01 : 0.05));
+    dsmc::Simulation sim(collisionless_case(lambda0, lambda0 < 6 ? 0.01 : 0.05, 1.5));
     const auto s = sim.run();
     const double expect = analytic::collisionless_escape_fraction(lambda0);
     MESSAGE("lambda0 = ", lambda0, ": Phi/Phi00 = ", s.phi, " +- ", s.phi_err, " (analytic ", expect, ")");

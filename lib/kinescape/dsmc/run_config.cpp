@@ -10,7 +10,8 @@ void RunConfig::resolve() {
   require_at_least("lambda0", lambda0, 0.0);
   require_positive("kn0", kn0);
   if (r1 == 0) r1 = lambda0 >= 12 ? 6.0 : 40.0;  // the paper's domains
-  require_at_least("r1", r1, 1.0, true);
+  if (!(r1 > 1) || !std::isfinite(r1))
+    throw InputError("r1 = " + format_number(r1) + " is out of range (accepted: r1 > 1, or 0 for the default)");
   if (model == CollisionModel::hard_sphere) {
     if (omega != 0.5 || alpha != 1.0) throw InputError("model hs takes no omega/alpha (use --model vhs or vss)");
   } else if (model == CollisionModel::vhs && alpha != 1.0) {
@@ -32,7 +33,7 @@ void RunConfig::resolve() {
   // Fill-in time of the domain: several slow crossings of R1 - R0.
   if (max_transient == 0) max_transient = 20 + 6 * (r1 - 1);
   require_positive("max-transient", max_transient);
-  for (double r : vdf_radii) require_between("vdf radius", r, 1.0, r1, false, true);
+  for (double r : vdf_radii) require_between("vdf-radius", r, 1.0, r1, false, true);
   require_between("threads", threads, 1, 256);
 }
 
