@@ -9,7 +9,7 @@
 
 using namespace kinescape;
 
-TEST_CASE("below the exobase n(r) is barometric and T ~ T0; the number flux is uniform within its error") {
+TEST_CASE("below the exobase n(r) is barometric and T ~ T0, and the number flux is uniform within its error") {
   dsmc::RunConfig c;
   c.lambda0 = 10;
   c.kn0 = 0.01;
