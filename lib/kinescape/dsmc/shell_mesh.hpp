@@ -34,11 +34,15 @@ class ShellMesh {
   double r1() const { return edges_.back(); }
   const std::vector<double>& edges() const { return edges_; }
 
-  /// Cell containing r (1 <= r < r1), searched from a nearby cell: molecules move about a cell a step.
+  /// Cell containing r, which must satisfy 1 <= r < r1, searched from the hint cell (< cells()):
+  /// molecules move about a cell a step, so the first, branch-free move is nearly always the last.
+  /// The bounds on r keep every comparison inside the edge array.
   std::uint32_t locate(double r, std::uint32_t hint) const {
-    std::uint32_t c = hint < cells() ? hint : cells() - 1;
-    while (c > 0 && r < edges_[c]) --c;
-    while (c + 1 < cells() && r >= edges_[c + 1]) ++c;
+    std::uint32_t c = hint;
+    c -= r < edges_[c];
+    c += r >= edges_[c + 1];
+    while (r < edges_[c]) --c;
+    while (r >= edges_[c + 1]) ++c;
     return c;
   }
   /// Cell containing r by bisection (no hint).

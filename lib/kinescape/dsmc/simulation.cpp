@@ -89,6 +89,8 @@ void Simulation::build_initial_mesh() {
 void Simulation::adopt_mesh(ShellMesh mesh) {
   mesh_ = std::move(mesh);
   const std::uint32_t cells = mesh_.cells();
+  sub_scale_.resize(cells);
+  for (std::uint32_t c = 0; c < cells; ++c) sub_scale_[c] = config_.subcells / (mesh_.hi(c) - mesh_.lo(c));
   ntc_.assign(cells, NtcState{collide_.sigma_g(4.0)});
   key_.resize(parts_.size());
   for (std::size_t i = 0; i < parts_.size(); ++i) {

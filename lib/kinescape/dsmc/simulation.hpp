@@ -103,10 +103,11 @@ class Simulation {
   void inject();
   void move();
   void sort();
+  /// cell * subcells + sub-cell of r (lo(cell) <= r < hi(cell)); a multiply, no division (hot path).
   std::uint32_t sort_key(std::uint32_t cell, double r) const {
     const auto S = static_cast<std::uint32_t>(config_.subcells);
-    const double frac = (r - mesh_.lo(cell)) / (mesh_.hi(cell) - mesh_.lo(cell));
-    return cell * S + std::min(S - 1, static_cast<std::uint32_t>(std::max(0.0, frac) * S));
+    const auto sub = static_cast<std::uint32_t>((r - mesh_.lo(cell)) * sub_scale_[cell]);
+    return cell * S + (sub < S ? sub : S - 1);
   }
   void collide_and_sample();
   void reset_window();
@@ -124,6 +125,7 @@ class Simulation {
   Particles parts_, scratch_;
   std::vector<std::uint32_t> offsets_;  // per sub-cell key: start index after sort
   std::vector<std::uint32_t> key_;      // per molecule: cell * subcells + sub-cell, or dead
+  std::vector<double> sub_scale_;       // per cell: subcells / width
   std::vector<std::vector<std::uint32_t>> hist_;  // per chunk: key counts (sort scratch)
   std::vector<NtcState> ntc_;
   std::vector<Engine> streams_;         // one per thread
