@@ -53,10 +53,19 @@ class ProgressPrinter {
     if (!on_) return;
     char line[256];
     const bool sampling = p.phase == dsmc::Phase::sampling;
-    std::snprintf(line, sizeof line, "%s t = %.4g R0/C0, %zu molecules, %.0f escaped, Phi/Phi00 = %.5g%s%s",
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (sampling && !sampling_started_) {
+      sampling_started_ = true;
+      sampling_start_ = elapsed;
+    }
+    // ETA from the sampling phase's own pace: the error falls as 1/sqrt(time).
+    std::string eta;
+    if (sampling && p.fraction > 0 && p.fraction < 1)
+      eta = ", ETA " + fmt((elapsed - sampling_start_) * (1 - p.fraction) / p.fraction) + " s";
+    std::snprintf(line, sizeof line, "%s t = %.4g R0/C0, %zu molecules, %.0f escaped, Phi/Phi00 = %.5g%s%s%s",
                   sampling ? "sampling " : "transient", p.time, p.molecules, p.escaped, p.phi,
                   sampling ? (" +- " + fmt(p.phi_err)).c_str() : "",
-                  p.fraction >= 0 ? ("  [" + fmt(100 * p.fraction) + "%]").c_str() : "");
+                  p.fraction >= 0 ? ("  [" + fmt(100 * p.fraction) + "%]").c_str() : "", eta.c_str());
     if (tty_) {
       std::fprintf(stderr, "\r\033[K%s", line);
       return;
@@ -79,6 +88,9 @@ class ProgressPrinter {
     return b;
   }
   bool tty_, on_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  bool sampling_started_ = false;
+  double sampling_start_ = 0;
   int last_decile_ = -1, quiet_ = 0;
   dsmc::Phase last_phase_ = dsmc::Phase::done;
 };

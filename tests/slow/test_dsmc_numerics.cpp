@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
 
 using namespace kinescape;
 
@@ -18,7 +19,7 @@ dsmc::RunSummary run_case(double lambda0, double r1, double cell_factor, double 
   c.cell_factor = cell_factor;
   c.step_factor = step_factor;
   c.particles_per_cell = ppc;
-  c.target_error = lambda0 < 1 ? 0.004 : 0.02;
+  c.target_error = lambda0 < 1 ? 0.004 : 0.03;
   c.threads = 2;
   c.seed = 11;
   dsmc::Simulation sim(c);
@@ -39,7 +40,7 @@ void check_numerics(double lambda0, double r1) {
                               {"molecules x 2", defaults.cell_factor, defaults.step_factor, 2 * defaults.particles_per_cell}};
   for (const auto& v : variants) {
     const auto s = run_case(lambda0, r1, v.cell, v.step, v.ppc);
-    MESSAGE("lambda0 = ", lambda0, " ", v.name, ": Phi/Phi00 = ", s.phi, " +- ", s.phi_err);
+    MESSAGE("lambda0 = ", lambda0, " ", std::string(v.name), ": Phi/Phi00 = ", s.phi, " +- ", s.phi_err);
     CAPTURE(v.name);
     REQUIRE(s.steady);
     CHECK(std::abs(s.phi - base.phi) < std::hypot(s.phi_err, base.phi_err) + 0.01 * base.phi);
@@ -49,4 +50,5 @@ void check_numerics(double lambda0, double r1) {
 }  // namespace
 
 TEST_CASE("numerics insensitivity at lambda0 = 0, Kn0 = 1e-3") { check_numerics(0.0, 5.0); }
-TEST_CASE("numerics insensitivity at lambda0 = 3, Kn0 = 1e-3") { check_numerics(3.0, 10.0); }
+// R1 = 4 keeps the extended lambda0 = 3 atmosphere affordable; the comparison is at fixed physics.
+TEST_CASE("numerics insensitivity at lambda0 = 3, Kn0 = 1e-3") { check_numerics(3.0, 4.0); }

@@ -182,30 +182,22 @@ void Simulation::move() {
       double r = parts_.r[i], vr = parts_.vr[i];
       const double vt2 = parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i];
       double scale = mover_.advance(r, vr, vt2, dt_);
-      if (r >= 1 && r < r1) {  // the common case: still inside the domain
-        parts_.r[i] = r;
-        parts_.vr[i] = vr;
-        parts_.vt1[i] *= scale;
-        parts_.vt2[i] *= scale;
-        const std::uint32_t c = mesh_.locate(r, parts_.cell[i]);
-        parts_.cell[i] = c;
-        key_[i] = sort_key(c, r);
-        continue;
-      }
-      double vt = std::sqrt(vt2) * scale;
-      const double vt_moved = vt;
-      const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
-      if (fate != Fate::stays) {
-        if (fate == Fate::escaped) {
-          esc[t] += 1;
-          esc_energy[t] += vr * vr + vt * vt - 2 * mover_.gm / r;
-        } else {
-          abs[t] += 1;
+      if (!(r >= 1 && r < r1)) {  // left the domain through a boundary (the rare case)
+        double vt = std::sqrt(vt2) * scale;
+        const double vt_moved = vt;
+        const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
+        if (fate != Fate::stays) {
+          if (fate == Fate::escaped) {
+            esc[t] += 1;
+            esc_energy[t] += vr * vr + vt * vt - 2 * mover_.gm / r;
+          } else {
+            abs[t] += 1;
+          }
+          key_[i] = dead;
+          continue;
         }
-        key_[i] = dead;
-        continue;
+        if (vt_moved > 0) scale *= vt / vt_moved;  // reflected at R1: v_t follows the mirrored radius
       }
-      if (vt_moved > 0) scale *= vt / vt_moved;  // reflected at R1: v_t follows the mirrored radius
       parts_.r[i] = r;
       parts_.vr[i] = vr;
       parts_.vt1[i] *= scale;
