@@ -122,6 +122,7 @@ int run_run(int argc, char** argv) {
       ("max-batches", po::value<int>()->default_value(d.max_batches), "most sampling batches")
       ("max-transient", po::value<double>()->default_value(0), "simulated time allowed to reach steady state")
       ("vdf-radius", po::value<std::vector<double>>()->composing(), "radius (R0) for a v_par histogram; repeatable")
+      ("initial", po::value<std::string>()->default_value("auto"), "start: auto | empty | barometric")
       ("progress", po::value<std::string>()->default_value("auto"), "never | auto | always")
       ("checkpoint-minutes", po::value<double>()->default_value(10), "checkpoint every N wall minutes (and on SIGINT/SIGTERM)")
       ("resume", "continue from DIR/checkpoint.bin (same options as the interrupted run)")
@@ -171,6 +172,7 @@ int run_run(int argc, char** argv) {
     c.max_batches = vm["max-batches"].as<int>();
     c.max_transient = vm["max-transient"].as<double>();
     if (vm.count("vdf-radius")) c.vdf_radii = vm["vdf-radius"].as<std::vector<double>>();
+    c.initial_state = vm["initial"].as<std::string>();
   }
   const double checkpoint_minutes = vm["checkpoint-minutes"].as<double>();
   require_positive("checkpoint-minutes", checkpoint_minutes);

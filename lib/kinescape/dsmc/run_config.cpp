@@ -35,6 +35,9 @@ void RunConfig::resolve() {
   require_positive("max-transient", max_transient);
   for (double r : vdf_radii) require_between("vdf-radius", r, 1.0, r1, false, true);
   require_between("threads", threads, 1, 256);
+  if (initial_state == "auto") initial_state = lambda0 >= 3 ? "barometric" : "empty";
+  if (initial_state != "empty" && initial_state != "barometric")
+    throw InputError("initial state '" + initial_state + "' is unknown (accepted: auto, empty, barometric)");
 }
 
 NLOHMANN_JSON_SERIALIZE_ENUM(CollisionModel, {{CollisionModel::hard_sphere, "hs"},
@@ -44,7 +47,7 @@ NLOHMANN_JSON_SERIALIZE_ENUM(CollisionModel, {{CollisionModel::hard_sphere, "hs"
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunConfig, lambda0, kn0, r1, collisions, model, omega, alpha,
                                    particles_per_cell, step_factor, cell_factor, subcells, batch_time,
                                    min_batches, max_batches, target_error, max_time, max_transient,
-                                   vdf_radii, seed, threads)
+                                   vdf_radii, initial_state, seed, threads)
 
 nlohmann::json RunConfig::to_json() const { return *this; }
 

@@ -32,6 +32,10 @@ struct RunConfig {
   double max_time = 0;             // wall-clock seconds; 0 = unlimited
   double max_transient = 0;        // simulated time allowed to reach steady state; 0 = default
   std::vector<double> vdf_radii;   // v_par histograms at these radii
+  // Start: "empty" (evaporation into vacuum, the paper's start), "barometric" (isothermal hydrostatic gas
+  // at T0 below the barometric exobase: bound atmospheres settle far sooner), or "auto" (barometric for
+  // lambda0 >= 3, where the gas is bound, else empty).
+  std::string initial_state = "auto";
   // Run control
   std::uint64_t seed = 1;
   int threads = 1;

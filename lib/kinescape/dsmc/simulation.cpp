@@ -1,5 +1,6 @@
 #include "kinescape/dsmc/simulation.hpp"
 
+#include "kinescape/analytic/barometric.hpp"
 #include "kinescape/constants.hpp"
 #include "kinescape/dsmc/boundary.hpp"
 #include "kinescape/dsmc/source.hpp"
@@ -25,7 +26,7 @@ double cbar(double T) { return 2 * std::sqrt(T / constants::pi); }  // mean spee
 /// Initial density estimate: barometric where gravity binds the gas, capped by the 1/r^2 decay of an
 /// outflow; an overestimate, so the first mesh is fine enough everywhere.
 double estimated_density(double lambda0, double r) {
-  return std::min(std::exp(lambda0 * (1 / r - 1)), 1.0 / (r * r));
+  return std::min(analytic::barometric_density(lambda0, r), 1.0 / (r * r));
 }
 
 /// Contiguous ranges [begin, end) of n items split into `parts` nearly equal chunks.
@@ -74,6 +75,31 @@ Simulation::Simulation(RunConfig config)
   weight_ = mesh_.volume(0) / config_.particles_per_cell;
   choose_time_step(nullptr);
   monitor_ = SteadyStateMonitor(subwindows_per_window, weight_ / source_rate);
+  if (config_.initial_state == "barometric") fill_barometric();
+}
+
+void Simulation::fill_barometric() {
+  // Isothermal hydrostatic gas at T0 wherever its mean free path is below the scale height; the
+  // exosphere above fills ballistically within a few R0/C0.
+  const double s = std::sqrt(0.5);  // each velocity component has variance kT0/m = C0^2/2
+  double carry = 0;
+  for (std::uint32_t c = 0; c < mesh_.cells(); ++c) {
+    const double rc = mesh_.center(c);
+    const double n = analytic::barometric_density(config_.lambda0, rc);
+    if (config_.kn0 / n > rc * rc / config_.lambda0) break;  // above the barometric exobase
+    const double expected = n * mesh_.volume(c) / weight_ + carry;
+    const auto count = static_cast<std::uint32_t>(expected);
+    carry = expected - count;
+    const double lo3 = std::pow(mesh_.lo(c), 3), hi3 = std::pow(mesh_.hi(c), 3);
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const double r = std::min(std::cbrt(lo3 + uniform_open(source_stream_) * (hi3 - lo3)), std::nextafter(mesh_.hi(c), 0.0));
+      const double vr = s * standard_normal(source_stream_), v1 = s * standard_normal(source_stream_),
+                   v2 = s * standard_normal(source_stream_);
+      parts_.push_back(std::max(r, mesh_.lo(c)), vr, v1, v2, c);
+      key_.push_back(sort_key(c, parts_.r.back()));
+    }
+  }
+  sort();
 }
 
 void Simulation::build_initial_mesh() {

@@ -98,6 +98,7 @@ class Simulation {
 
  private:
   void build_initial_mesh();
+  void fill_barometric();
   void adopt_mesh(ShellMesh mesh);
   void choose_time_step(const Profile* sampled);
   void inject();
