@@ -7,7 +7,7 @@ export PROFILE
 
 CLI := $(BUILD)/bin/kinescape
 
-.PHONY: all build deps configure test test-all test-slow bench demo clean
+.PHONY: all build deps configure test test-all test-slow bench demo clean cli figures validate
 
 all: build
 
@@ -42,3 +42,31 @@ bench: build
 
 clean:
 	rm -rf $(BUILD)
+
+# Paper figures: figures/figN/figure.ini declares one; scripts/figure does the work.
+#   make figN         run the cases (cached in data/cache/<key>), plot, check the claims
+#   make figN-run     only the runs;  make figN-plot  only the plot (never runs a simulation)
+#   make figN-check   only the checks (exit 1 when a claim fails)
+# PROFILE=quick|standard|paper (default standard), FORCE=1 recomputes cached runs.
+FORCE ?= 0
+FIGURES := $(sort $(patsubst figures/%/figure.ini,%,$(wildcard figures/*/figure.ini)))
+FIGURE = BUILD=$(BUILD) JOBS=$(JOBS) PROFILE=$(PROFILE) FORCE=$(FORCE) scripts/figure
+
+cli: deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target kinescape_cli
+
+fig%-run: cli
+	$(FIGURE) fig$* run
+
+fig%-plot: cli
+	$(FIGURE) fig$* plot
+
+fig%-check: cli
+	$(FIGURE) fig$* check
+
+fig%: cli
+	$(FIGURE) fig$* all
+
+figures: $(FIGURES)
+
+validate: $(FIGURES:%=%-check)

@@ -5,4 +5,6 @@ int run_demo(int argc, char** argv);
 int run_scale(int, char**);
 int run_jeans(int, char**);
 int run_run(int, char**);
+int run_profile(int, char**);
+int run_check(int, char**);
 }  // namespace kinescape::cli

@@ -4,6 +4,9 @@
 #include "kinescape/error.hpp"
 #include "kinescape/version.hpp"
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <span>
@@ -23,6 +26,9 @@ constexpr Subcommand subcommands[] = {
     {"jeans", "Jeans and modified-Jeans escape flux and rate", kinescape::cli::run_jeans},
     {"run", "one DSMC case: profiles, v_par histograms and the escape rate with its error",
      kinescape::cli::run_run},
+    {"profile", "analytic profile tables: collisionless flow, Fourier heat flux of a DSMC T(r)",
+     kinescape::cli::run_profile},
+    {"check", "judge published claims (validation/claims/*.ini) against run outputs", kinescape::cli::run_check},
 };
 
 void print_usage(std::ostream& os) {
@@ -40,8 +46,19 @@ std::string accepted_names() {
 
 }  // namespace
 
+/// OpenMP threads that spin while they wait stall each other as soon as anything else runs on the
+/// cores (measured: 40 s instead of 1.7 s for a 2-thread run beside two busy processes). libgomp reads
+/// its wait policy before main(), so when the user has not chosen one we set "passive" and re-execute
+/// ourselves once. OMP_WAIT_POLICY=active in the environment keeps spinning (for dedicated machines).
+void prefer_sleeping_threads(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  setenv("OMP_WAIT_POLICY", "passive", 1);
+  execv("/proc/self/exe", argv);  // returns only on failure: then run with the default policy
+}
+
 int main(int argc, char** argv) {
   namespace cli = kinescape::cli;
+  prefer_sleeping_threads(argv);
   try {
     if (argc < 2) throw kinescape::InputError("no subcommand given (accepted: " + accepted_names() + ")");
     const std::string name = argv[1];

@@ -1,0 +1,101 @@
+#pragma once
+// Published claims as data (validation/claims/*.ini) and their check against run outputs.
+//
+// A claims file is INI: one [ID] section per claim, `key = value` lines, '#' comment lines, and indented
+// lines continuing the previous value. Keys:
+//   claim            the claim in words                          quantity  what is measured (see quantities())
+//   rationale        why the tolerance is what it is             sigmas    error bars the verdict must clear (2)
+//   expect           the expected value, e.g. "> 2", "< 0.5", "in [0.78, 0.86]", "not in [0.9, 1.1]",
+//                    "0.82 +- 0.04", "0.82 +- 5%"; expect.<profile> overrides it for one profile
+//   status.<profile> for each of quick, standard, paper: "checked" or "not-checked: <reason>"
+// Any other key is a parameter of the quantity (e.g. case = collisional).
+#include <array>
+#include <iosfwd>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace kinescape::io {
+
+/// The fidelity profiles every claim states its status for.
+inline constexpr std::array<std::string_view, 3> fidelity_profiles{"quick", "standard", "paper"};
+
+/// The condition a measured value must meet.
+class Expectation {
+ public:
+  /// Parses "> X", "< X", "in [A, B]", "not in [A, B]", "X +- T" or "X +- P%"; InputError otherwise.
+  static Expectation parse(std::string_view text);
+  /// True when every value of [value - sigmas err, value + sigmas err] meets the condition.
+  bool holds(double value, double err, double sigmas) const;
+  /// The condition as written.
+  const std::string& text() const { return text_; }
+
+ private:
+  enum class Kind { greater, less, inside, outside };
+  Kind kind_ = Kind::greater;
+  double lo_ = 0, hi_ = 0;
+  std::string text_;
+};
+
+/// Whether a claim is checked at a profile, and if not, why.
+struct ProfileStatus {
+  bool checked = false;
+  std::string reason;  ///< why not (empty when checked)
+};
+
+struct Claim {
+  std::string id, text, quantity, rationale;
+  double sigmas = 2;
+  std::map<std::string, std::string> parameters;      ///< quantity-specific keys
+  std::map<std::string, Expectation> expectations;    ///< per profile (every checked one)
+  std::map<std::string, ProfileStatus> status;        ///< per profile, all of fidelity_profiles
+  std::string location;                               ///< "file:line" of the section
+};
+
+/// A measurement the checker knows, with the parameters it takes.
+struct QuantityInfo {
+  std::string_view name;
+  std::vector<std::string_view> required, optional;
+  std::string_view description;
+};
+/// Every measurable quantity.
+const std::vector<QuantityInfo>& quantities();
+
+/// Parses a claims file (source names it in messages). Each error is one line with file:line.
+std::vector<Claim> parse_claims(std::istream& in, const std::string& source);
+/// Reads and parses the claims file at path.
+std::vector<Claim> read_claims(const std::string& path);
+
+/// A measured value with its standard error and a note on where and how it was measured.
+struct Measured {
+  double value = 0, err = 0;
+  std::string detail;
+  double r = 0;  ///< radius (R0) the value belongs to; 0 for a value of the whole run
+};
+
+/// Measures claim.quantity from the run output directory data_dir/<case> (`case` is a parameter of the claim)
+/// or, where they exist, from the independent replicas data_dir/<case>.1, <case>.2, ...: their mean, with the
+/// larger of their scatter / sqrt(N) and the mean single-run error / sqrt(N). Throws InputError when the data
+/// are missing or do not allow the measurement.
+Measured measure(const Claim& claim, const std::string& data_dir);
+
+enum class Verdict { pass, fail, not_checked };
+
+struct ClaimResult {
+  std::string id;
+  std::optional<Measured> measured;  ///< empty when the measurement failed
+  std::string expected;              ///< expectation text at the profile (empty if none)
+  double sigmas = 2;
+  Verdict verdict = Verdict::fail;
+  std::string reason;                ///< why FAIL without a value, or why NOT-CHECKED
+};
+
+/// Measures and judges one claim at a profile (one of fidelity_profiles).
+ClaimResult evaluate(const Claim& claim, const std::string& data_dir, std::string_view profile);
+
+/// "F5.a  1.42 +- 0.05  expected > 1.2 (2 sigma)  PASS" and, indented below, the measurement detail.
+std::string format_result(const ClaimResult& result);
+
+}  // namespace kinescape::io
