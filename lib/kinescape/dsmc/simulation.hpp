@@ -93,10 +93,8 @@ class Simulation {
   const std::vector<double>& density_error() const { return n_err_; }
   const std::vector<VelocityHistogram>& histograms() const { return histograms_; }
 
-  /// Advances one time step (exposed for tests of the pieces in a running system).
-  void step();
-
  private:
+  void step();  // one time step: move, inject, sort, collide and sample
   void build_initial_mesh();
   void fill_barometric();
   void adopt_mesh(ShellMesh mesh);
