@@ -1,4 +1,4 @@
-// `kinescape run`: one DSMC case, written to DIR/{profile.dat, vdf_r*.dat, run.json}.
+// `kinescape run`: one DSMC case, written to DIR/{profile.dat, vdf_r*.dat, batches.dat, run.json}.
 #include "cli.hpp"
 #include "commands.hpp"
 #include "run_options.hpp"

@@ -34,16 +34,14 @@ class Series {
 
   SubWindow next() {
     const double mid = (count_ + 0.5) * sub_time;
-    SubWindow s{sub_time, escapes_(count_), {}, {}, {}};
+    SubWindow s{sub_time, escapes_(count_), {}, {}};
     for (std::size_t g = 0; g < group_sizes.size(); ++g) {
       s.group_flux.push_back(phi * flux_factor_[g] * (1 + noise_(rng_)));
       s.group_content.push_back(group_sizes[g] * shape_(mid) * (1 + noise_(rng_)));
-      s.group_knudsen.push_back(knudsen);
     }
     ++count_;
     return s;
   }
-  double knudsen = 0.1;  // every group collisional unless a test says otherwise
   void feed(SteadyStateMonitor& m, int subs) {
     for (int k = 0; k < subs; ++k) m.add(next());
   }
@@ -61,7 +59,7 @@ double constant(double) { return 1.0; }
 
 }  // namespace
 
-TEST_CASE("steady state: a stationary series is steady once two windows exist") {
+TEST_CASE("steady state: a stationary series is steady once the last half of the watched time holds 4 windows") {
   SteadyStateMonitor monitor(per_window, weight_rate);
   Series series(constant);
   series.feed(monitor, 7);
@@ -71,8 +69,10 @@ TEST_CASE("steady state: a stationary series is steady once two windows exist") 
   CHECK_FALSE(monitor.verdict().steady);  // one window: nothing to compare with
   series.feed(monitor, 1);
   CHECK_FALSE(monitor.window_complete());
-  series.feed(monitor, 7);
+  series.feed(monitor, 5 * per_window - 1);
   REQUIRE(monitor.window_complete());
+  CHECK_FALSE(monitor.verdict().steady);  // 6 windows: 3 end in the last half, too few for a trend and its error
+  series.feed(monitor, per_window);
   const SteadyVerdict v = monitor.verdict();
   CHECK(v.steady);
   // Phi from the count, its error Poisson: 5000 +- 0.25 sqrt(8e4) / 4.
@@ -81,7 +81,7 @@ TEST_CASE("steady state: a stationary series is steady once two windows exist") 
   CHECK(v.phi_change == 0);  // constant escapes
   CHECK(v.max_flux_deviation < 1e-3);
   CHECK(v.max_content_change < 1e-3);
-  CHECK(v.baseline == Approx(4.0).epsilon(1e-12).scale(0));  // against the previous window
+  CHECK(v.baseline == Approx(16.0).epsilon(1e-12).scale(0));  // the 4 windows of 4 R0/C0 ending after 14
   CHECK(v.describe().starts_with("4 pi r^2 n u within 0.0"));
 }
 
@@ -98,31 +98,16 @@ TEST_CASE("steady state: a 10% linear rise over the watched time is caught on th
   // Phi and the fluxes pass: only the baseline fails.
   CHECK(std::abs(v.phi_change) <= 3 * v.phi_change_err);
   CHECK(v.max_flux_deviation < 0.01);
-  // The window ending at 0.75 x 160 = 120 (mid 118) against the last (mid 158): 0.1 x 40/160 over 1 + 0.1 x 158/160.
-  CHECK(v.baseline == Approx(40.0).epsilon(1e-12).scale(0));
-  CHECK(v.max_content_change == Approx(0.025 / (1 + 0.1 * 158 / 160)).epsilon(0.02).scale(0));
+  // The line through the last half (20 windows, 80 R0/C0, mean mid time 120) rises by 0.1 x 80/160 over a
+  // mean of 1 + 0.1 x 120/160.
+  CHECK(v.baseline == Approx(80.0).epsilon(1e-9).scale(0));
+  CHECK(v.max_content_change == Approx(0.1 * 80 / 160 / (1 + 0.1 * 120 / 160)).epsilon(0.02).scale(0));
   CHECK(v.max_content_change_sigma > 3);
-
-  // The same last two windows watched alone look steady: a two-window comparison cannot see the drift.
-  SteadyStateMonitor short_watch(per_window, weight_rate);
-  Series tail(rise);
-  for (int k = 0; k < 38 * static_cast<int>(per_window); ++k) tail.next();
-  tail.feed(short_watch, 2 * per_window);
-  CHECK(short_watch.verdict().steady);
-
-  // The same rise in free-molecular groups (l / r > 1) does not hold the verdict: an exosphere filling its
-  // long bound orbits does not act back on the escape rate.
-  SteadyStateMonitor exosphere(per_window, weight_rate);
-  Series free_gas(rise);
-  free_gas.knudsen = 10;
-  free_gas.feed(exosphere, 40 * per_window);
-  CHECK(exosphere.verdict().steady);
-  CHECK(exosphere.verdict().max_content_change == 0);
 }
 
 TEST_CASE("steady state: an exponential filling (tau = 20) becomes steady only late, within 1% of its end") {
-  // Content C (1 - exp(-t/tau)) from an empty domain. The baseline test compares t with 0.75 t, so it passes
-  // when exp(-0.75 t/tau) - exp(-t/tau) < 1%: near t = 5.9 tau (the window means sit 0.1 tau before their ends).
+  // Content C (1 - exp(-t/tau)) from an empty domain. The line through the last half of the watched time t
+  // changes by about exp(-t/(2 tau)) - exp(-t/tau) across it: below the 1% floor from t ~ 9 tau on.
   const double tau = 20;
   SteadyStateMonitor monitor(per_window, weight_rate);
   Series series([&](double t) { return 1 - std::exp(-t / tau); });
@@ -136,22 +121,22 @@ TEST_CASE("steady state: an exponential filling (tau = 20) becomes steady only l
     if (steady && first_steady == 0) first_steady = t;
     if (first_steady > 0 && !steady) stayed = false;
   }
-  CHECK(first_steady >= 5 * tau);
-  CHECK(first_steady <= 6.5 * tau);
+  CHECK(first_steady >= 8 * tau);
+  CHECK(first_steady <= 10 * tau);
   CHECK(std::exp(-first_steady / tau) < 0.01);  // the content is within 1% of its end state
   CHECK(stayed);
 }
 
 TEST_CASE("steady state: a group whose flux is 20% off Phi is not steady, one 0.5% off is within the 1% floor") {
   SteadyStateMonitor off(per_window, weight_rate);
-  Series(constant, {1, 1.2, 1}).feed(off, 2 * per_window);
+  Series(constant, {1, 1.2, 1}).feed(off, 8 * per_window);
   const SteadyVerdict v = off.verdict();
   CHECK_FALSE(v.steady);
   CHECK(v.max_flux_deviation == Approx(0.2).epsilon(0.01).scale(0));
   CHECK(v.max_flux_deviation_sigma > 10);
 
   SteadyStateMonitor close(per_window, weight_rate);
-  Series(constant, {1, 1.005, 1}).feed(close, 2 * per_window);
+  Series(constant, {1, 1.005, 1}).feed(close, 8 * per_window);
   CHECK(close.verdict().steady);
   CHECK(close.verdict().max_flux_deviation == Approx(0.005).epsilon(0.05).scale(0));
 }
@@ -159,16 +144,18 @@ TEST_CASE("steady state: a group whose flux is 20% off Phi is not steady, one 0.
 TEST_CASE("steady state: Phi's error is Poisson, and an empty window carries the error of one count") {
   // Escapes alternating 0 and 2e4 per sub-window: the count 8e4 fixes the error, not the sub-window scatter.
   SteadyStateMonitor bursty(per_window, weight_rate);
-  Series(constant, {1, 1, 1}, [](int k) { return k % 2 ? 2 * escapes_per_sub : 0.0; }).feed(bursty, 2 * per_window);
+  Series(constant, {1, 1, 1}, [](int k) { return k % 2 ? 2 * escapes_per_sub : 0.0; }).feed(bursty, 8 * per_window);
   CHECK(bursty.verdict().phi == Approx(phi).epsilon(1e-12).scale(0));
   CHECK(bursty.verdict().phi_err == Approx(weight_rate * std::sqrt(8e4) / 4).epsilon(1e-12).scale(0));
   CHECK(bursty.verdict().steady);
 
-  // Rare escape: 4 then 1 count per window differ by less than 3 Poisson sigma, sqrt(4 + 1) counts.
+  // Rare escape: windows of 4 and 1 counts in turn; the last two differ by less than 3 Poisson sigma,
+  // sqrt(4 + 1) counts, and the quarters of the last half hold 5 counts each.
   SteadyStateMonitor rare(per_window, weight_rate);
-  for (int k = 0; k < 16; ++k) {
-    const double escaped = (k < 8 ? k < 4 : k == 8) ? 1.0 : 0.0;
-    rare.add({sub_time, escaped, {2.5 * weight_rate / 4, 2.5 * weight_rate / 4}, {1e6, 2e5}, {}});
+  for (int k = 0; k < 64; ++k) {
+    const int in_window = k % 8;
+    const double escaped = ((k / 8) % 2 == 0 ? in_window < 4 : in_window == 0) ? 1.0 : 0.0;
+    rare.add({sub_time, escaped, {2.5 * weight_rate / 4, 2.5 * weight_rate / 4}, {1e6, 2e5}});
   }
   const SteadyVerdict r = rare.verdict();
   CHECK(r.phi == Approx(weight_rate / 4).epsilon(1e-12).scale(0));
@@ -179,7 +166,7 @@ TEST_CASE("steady state: Phi's error is Poisson, and an empty window carries the
   // No escapes while the groups carry an outward flux of 50 counts per window: Phi = 0 +- 1 count is not
   // a converged zero.
   SteadyStateMonitor empty(per_window, weight_rate);
-  for (int k = 0; k < 16; ++k) empty.add({sub_time, 0.0, {50 * weight_rate / 4, 50 * weight_rate / 4}, {1e6, 2e5}, {}});
+  for (int k = 0; k < 64; ++k) empty.add({sub_time, 0.0, {50 * weight_rate / 4, 50 * weight_rate / 4}, {1e6, 2e5}});
   const SteadyVerdict e = empty.verdict();
   CHECK(e.phi == 0);
   CHECK(e.phi_err == Approx(weight_rate / 4).epsilon(1e-12).scale(0));
@@ -188,29 +175,35 @@ TEST_CASE("steady state: Phi's error is Poisson, and an empty window carries the
 
   // A bound gas: no escapes and no net flux agree with Phi = 0 within the one-count error, so it is steady.
   SteadyStateMonitor bound(per_window, weight_rate);
-  for (int k = 0; k < 16; ++k) bound.add({sub_time, 0.0, {0.0, 0.0}, {1e6, 2e5}, {}});
+  for (int k = 0; k < 64; ++k) bound.add({sub_time, 0.0, {0.0, 0.0}, {1e6, 2e5}});
   CHECK(bound.verdict().steady);
   CHECK(bound.verdict().max_flux_deviation_sigma == 0);
 }
 
-TEST_CASE("steady state: clear() forgets the sub-windows, the baseline history and the clock") {
-  SteadyStateMonitor monitor(per_window, weight_rate);
-  Series(constant).feed(monitor, 3 * per_window);
-  REQUIRE(monitor.verdict().steady);
-  monitor.clear();
-  CHECK_FALSE(monitor.window_complete());
-  CHECK_FALSE(monitor.verdict().steady);
-  // Twice the content after the clear: steady after two new windows, with a baseline from the clear on,
-  // so nothing from before (half the content, 12 R0/C0 of clock) takes part.
-  Series doubled([](double) { return 2.0; });
-  doubled.feed(monitor, per_window);
-  CHECK(monitor.window_complete());
-  CHECK_FALSE(monitor.verdict().steady);
-  doubled.feed(monitor, per_window);
-  const SteadyVerdict v = monitor.verdict();
-  CHECK(v.steady);
-  CHECK(v.baseline == Approx(4.0).epsilon(1e-12).scale(0));
-  CHECK(v.max_content_change < 1e-3);
+TEST_CASE("steady state: restart_windows() at the re-mesh needs two new windows but keeps the long baseline") {
+  // A stationary gas: not steady one window after the restart, steady after two.
+  SteadyStateMonitor still(per_window, weight_rate);
+  Series flat(constant);
+  flat.feed(still, 8 * per_window);
+  REQUIRE(still.verdict().steady);
+  still.restart_windows();
+  CHECK_FALSE(still.window_complete());
+  flat.feed(still, per_window);
+  CHECK_FALSE(still.verdict().steady);
+  flat.feed(still, per_window);
+  CHECK(still.verdict().steady);
+  // The 10% rise of the test above, restarted after 38 windows: the two new windows agree with each other,
+  // and only the baseline from before the restart shows the drift.
+  const double watched = 40 * per_window * sub_time;
+  SteadyStateMonitor rising(per_window, weight_rate);
+  Series rise([&](double t) { return 1 + 0.1 * t / watched; });
+  rise.feed(rising, 38 * per_window);
+  rising.restart_windows();
+  rise.feed(rising, 2 * per_window);
+  const SteadyVerdict v = rising.verdict();
+  CHECK_FALSE(v.steady);
+  CHECK(v.baseline > 30);
+  CHECK(v.max_content_change > 0.015);
 }
 
 TEST_CASE("steady state: a drift that began before a warm-up split is still caught after it") {

@@ -15,7 +15,7 @@ namespace kinescape::dsmc {
 
 namespace {
 
-constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '2'};
+constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '3'};
 
 class Writer {
  public:
@@ -137,6 +137,7 @@ void moments(IO& io, Moments& m) {
   io.vec(self.sep_count_);                                                                           \
   io.vec(self.phi_batches_.values);                                                                  \
   io.vec(self.energy_batches_.values);                                                               \
+  io.vec(self.batch_end_times_);                                                                     \
   io.vec(self.n_batch_sum_);                                                                         \
   io.vec(self.n_batch_sq_);                                                                          \
   io.vec(self.flux_batch_sum_);                                                                      \

@@ -7,7 +7,7 @@
 
 namespace kinescape::dsmc {
 
-bool RunConfig::slow_to_settle() const { return collisions && lambda0 > 1.5 && lambda0 < 8; }
+bool RunConfig::slow_to_settle() const { return collisions && lambda0 > 1.5; }
 
 void RunConfig::resolve() {
   require_at_least("lambda0", lambda0, 0.0);
@@ -37,12 +37,14 @@ void RunConfig::resolve() {
   require_at_least("max-time", max_time, 0.0);
   // Fill-in time of the domain: several slow crossings of R1 - R0; far longer where the outflow is
   // subsonic and fills the domain at the escape rate.
-  if (max_transient == 0) max_transient = 20 + (slow_to_settle() ? 60 : 6) * (r1 - 1);
+  if (max_transient == 0) max_transient = 20 + (slow_to_settle() ? 200 : 6) * (r1 - 1);
   require_positive("max-transient", max_transient);
   for (double r : vdf_radii) require_between("vdf-radius", r, 1.0, r1, false, true);
   require_between("threads", threads, 1, 256);
+  // No coarse warm-up for lambda0 >= 8: what settles slowly there is the exosphere, where the copies of a
+  // split molecule would stay together (they rarely collide) and add no information.
   if (warmup_split == 0)
-    warmup_split = slow_to_settle() ? std::clamp(static_cast<int>(particles_per_cell / 2), 1, 15) : 1;
+    warmup_split = slow_to_settle() && lambda0 < 8 ? std::clamp(static_cast<int>(particles_per_cell / 2), 1, 15) : 1;
   require_between("warmup-split", warmup_split, 1, 64);
   if (particles_per_cell / warmup_split < 1)
     throw InputError("warmup-split = " + std::to_string(warmup_split) + " leaves fewer than one molecule per cell at n0 (accepted: <= particles-per-cell = " + format_number(particles_per_cell) + ")");

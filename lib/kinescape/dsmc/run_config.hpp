@@ -39,15 +39,16 @@ struct RunConfig {
   // Coarse warm-up: the transient runs with warmup_split times fewer (heavier) molecules until it is
   // steady, then every molecule is split and the full-resolution gas must prove steady again before
   // sampling. 0 = auto: 15 (at most particles_per_cell / 2: two molecules per cell at n0 still collide)
-  // where slow_to_settle(), otherwise 1 (none).
+  // where slow_to_settle() and lambda0 < 8, otherwise 1 (none).
   int warmup_split = 0;
   // Run control
   std::uint64_t seed = 1;
   int threads = 1;
 
-  /// Collisional flows with 1.5 < lambda0 < 8: subsonic in much of the domain, which they fill at about
-  /// the escape rate, so their transient lasts hundreds of R0/C0 (measured: lambda0 = 2 and 3 at Kn0 = 0.01,
-  /// R1 = 12, still drifting after 86 R0/C0). Above, the barometric start is already close to the end state.
+  /// Collisional flows with lambda0 > 1.5: up to lambda0 ~ 8 subsonic in much of the domain, which they
+  /// fill at about the escape rate (measured: lambda0 = 2 and 3 at Kn0 = 0.01, R1 = 12, still drifting after
+  /// 86 R0/C0); above, the exosphere's orbits with periapsis above the exobase fill through rare collisions
+  /// (lambda0 = 10, Kn0 = 3e-3: Phi rising for ~300 R0/C0). Either way the transient lasts hundreds of R0/C0.
   bool slow_to_settle() const;
 
   /// Fills the derived defaults (r1, batch_time, max_transient) and validates every field

@@ -372,6 +372,7 @@ void Simulation::finish_batch() {
   const double phi_unit = weight_ / (source_rate * window_time_);
   phi_batches_.values.push_back(window_escaped_ * phi_unit);
   energy_batches_.values.push_back(window_energy_ * phi_unit);
+  batch_end_times_.push_back(time_);
   const Profile batch = make_profile(mesh_, window_, weight_);
   for (std::size_t c = 0; c < batch.size(); ++c) {
     n_batch_sum_[c] += batch.n[c];
@@ -399,24 +400,13 @@ std::vector<double> group_fluxes(const Profile& p, double r1, int groups) {
   return out;
 }
 
-/// Mean number of simulated molecules in the same radial groups as group_fluxes, and the local Knudsen
-/// number l / r of each group at its volume-averaged density (infinite for an empty group).
-std::pair<std::vector<double>, std::vector<double>> group_contents(const Profile& p, const ShellMesh& mesh, double r1,
-                                                                   double kn0, int groups) {
-  std::vector<double> count(groups, 0), real(groups, 0), volume(groups, 0), radius(groups, 0);
-  for (std::size_t c = 0; c < p.size(); ++c) {
-    const int g = std::min(groups - 1, static_cast<int>(std::log(p.r[c]) / std::log(r1) * groups));
-    const double v = mesh.volume(static_cast<std::uint32_t>(c));
-    volume[g] += v;
-    radius[g] += v * p.r[c];
-    if (p.molecules[c] <= 0) continue;
-    count[g] += p.molecules[c];
-    real[g] += p.n[c] * v;
-  }
-  std::vector<double> knudsen(groups, INFINITY);
-  for (int g = 0; g < groups; ++g)
-    if (real[g] > 0) knudsen[g] = kn0 / (real[g] / volume[g]) / (radius[g] / volume[g]);
-  return {count, knudsen};
+/// Number of simulated molecules now in the same radial groups as group_fluxes, counted by position (not
+/// by cell, whose centres move when the mesh is re-adapted: the long-baseline history spans that change).
+std::vector<double> group_contents(const std::vector<double>& radii, double r1, int groups) {
+  std::vector<double> count(groups, 0);
+  const double scale = groups / std::log(r1);
+  for (double r : radii) ++count[std::clamp(static_cast<int>(std::log(r) * scale), 0, groups - 1)];
+  return count;
 }
 
 /// Density interpolated (log-linear) between cell centres of a sampled profile.
@@ -484,9 +474,8 @@ bool Simulation::advance_transient() {
   const double sub_time = config_.batch_time / static_cast<double>(subwindows_per_window);
   if (window_time_ < sub_time) return false;
   const Profile sub = make_profile(mesh_, window_, weight_);
-  auto [content, knudsen] = group_contents(sub, mesh_, config_.r1, config_.collisions ? config_.kn0 : INFINITY, flux_groups);
-  monitor_.add({window_time_, window_escaped_, group_fluxes(sub, config_.r1, flux_groups), std::move(content),
-                std::move(knudsen)});
+  monitor_.add({window_time_, window_escaped_, group_fluxes(sub, config_.r1, flux_groups),
+                group_contents(parts_.r, config_.r1, flux_groups)});
   last_window_.merge(window_);
   reset_window();
   if (!monitor_.window_complete()) return true;
@@ -511,7 +500,7 @@ bool Simulation::advance_transient() {
     rules.mfp_fraction = config_.cell_factor;
     adopt_mesh(ShellMesh::build(rules, sampled_density(sampled), [](double) { return 1.0; }));
     choose_time_step(&sampled);
-    monitor_.clear();
+    monitor_.restart_windows();
     remeshed_ = true;
   }
   last_window_.reset(mesh_.cells());

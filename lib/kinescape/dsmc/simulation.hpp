@@ -93,6 +93,10 @@ class Simulation {
   const std::vector<double>& flux_error() const { return flux_err_; }
   const std::vector<double>& density_error() const { return n_err_; }
   const std::vector<VelocityHistogram>& histograms() const { return histograms_; }
+  /// The sampling batches in order: end time (R0/C0), Phi/Phi00 and energy escape rate of each.
+  const std::vector<double>& batch_end_times() const { return batch_end_times_; }
+  const BatchSeries& phi_batches() const { return phi_batches_; }
+  const BatchSeries& energy_batches() const { return energy_batches_; }
 
  private:
   void step();  // one time step: move, inject, sort, collide and sample
@@ -140,6 +144,7 @@ class Simulation {
   double window_escaped_ = 0, window_energy_ = 0, window_time_ = 0;
   std::vector<double> sep_sum_, sep_count_;
   BatchSeries phi_batches_, energy_batches_;
+  std::vector<double> batch_end_times_;
   std::vector<double> n_batch_sum_, n_batch_sq_, flux_batch_sum_, flux_batch_sq_;
   SteadyStateMonitor monitor_;
   SteadyVerdict verdict_;

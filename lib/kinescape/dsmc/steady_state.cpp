@@ -35,29 +35,75 @@ WindowRecord SteadyStateMonitor::record(std::size_t begin) const {
     t += subs_[i].time;
   }
   // Poisson error; an empty window still carries the uncertainty of one count.
+  w.time = t;
+  w.escaped = n;
   w.phi = scale_ * n / t;
   w.phi_err = scale_ * std::sqrt(std::max(n, 1.0)) / t;
   const std::size_t groups = subs_[begin].group_content.size();
-  for (std::size_t g = 0; g < groups; ++g) {
-    const auto [mean, sem] = mean_and_error(begin, per_window_, [&](std::size_t i) { return subs_[i].group_content[g]; });
-    // Molecules stay in a group far longer than a sub-window in the exosphere, so the sub-windows'
-    // scatter misses most of the count's own Poisson noise: add it (the count's variance is its mean).
-    w.content.push_back(mean);
-    w.content_err.push_back(std::sqrt(sem * sem + mean));
-    bool collisional = true;
-    for (std::size_t i = begin; i < begin + per_window_; ++i)
-      collisional = collisional && g < subs_[i].group_knudsen.size() && subs_[i].group_knudsen[g] < 1;
-    w.collisional.push_back(collisional);
-  }
+  for (std::size_t g = 0; g < groups; ++g)
+    w.content.push_back(mean_and_error(begin, per_window_, [&](std::size_t i) { return subs_[i].group_content[g]; }).first);
   return w;
 }
 
+std::vector<const WindowRecord*> SteadyStateMonitor::windows_ending_in(double from, double to) const {
+  std::vector<const WindowRecord*> in;
+  // A relative margin so that a window ending exactly at `to` (a sum of equal durations) counts, one
+  // ending exactly at `from` does not.
+  const double eps = 1e-9 * clock_;
+  for (const auto& w : history_)
+    if (w.end_time > from + eps && w.end_time <= to + eps) in.push_back(&w);
+  return in;
+}
+
+std::pair<double, double> SteadyStateMonitor::pooled_phi(const std::vector<const WindowRecord*>& in) const {
+  double n = 0, t = 0;
+  for (const auto* w : in) {
+    n += w->escaped;
+    t += w->time;
+  }
+  return {scale_ * n / t, scale_ * std::sqrt(std::max(n, 1.0)) / t};
+}
+
+SteadyStateMonitor::Trend SteadyStateMonitor::content_trend(const std::vector<const WindowRecord*>& in, std::size_t g) {
+  // Least-squares line through the window means against their mid times; its slope's error from the
+  // residuals, widened by sqrt((1 + rho)/(1 - rho)) for their lag-1 autocorrelation rho (molecules that stay
+  // in an exospheric group for many windows make neighbouring windows alike), and at least the error the
+  // count's Poisson noise alone would give (the variance of a count is its mean; measured: a collisionless
+  // gas at lambda0 = 5 scatters less around the line than that over 10 windows, and the residual error
+  // alone then fails a stationary gas at 6 sigma).
+  const auto m = static_cast<double>(in.size());
+  double tm = 0, cm = 0;
+  for (const auto* w : in) {
+    tm += (w->end_time - w->time / 2) / m;
+    cm += w->content[g] / m;
+  }
+  double stt = 0, stc = 0;
+  for (const auto* w : in) {
+    const double dt = w->end_time - w->time / 2 - tm;
+    stt += dt * dt;
+    stc += dt * (w->content[g] - cm);
+  }
+  const double slope = stc / stt;
+  std::vector<double> res;
+  for (const auto* w : in) res.push_back(w->content[g] - cm - slope * (w->end_time - w->time / 2 - tm));
+  double ss = 0, lag = 0;
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    ss += res[i] * res[i];
+    if (i > 0) lag += res[i] * res[i - 1];
+  }
+  const double rho = ss > 0 ? std::clamp(lag / ss, 0.0, 0.9) : 0.0;
+  const double variance = std::max(ss / (m - 2) * (1 + rho) / (1 - rho), cm);
+  const double slope_err = std::sqrt(variance / stt);
+  const double span = in.back()->end_time - (in.front()->end_time - in.front()->time);
+  return {cm, slope * span, slope_err * span};
+}
+
 void SteadyStateMonitor::split(double factor) {
-  subs_.clear();
+  restart_windows();
   scale_ /= factor;
   for (auto& w : history_) {
+    w.escaped *= factor;
     for (auto& c : w.content) c *= factor;
-    for (auto& e : w.content_err) e *= factor;
   }
 }
 
@@ -65,9 +111,11 @@ void SteadyStateMonitor::add(SubWindow sub) {
   clock_ += sub.time;
   subs_.push_back(std::move(sub));
   while (subs_.size() > 2 * per_window_) subs_.pop_front();
-  if (window_complete()) {
+  // The history holds consecutive, non-overlapping windows (the verdict slides by one sub-window).
+  if (++since_record_ == per_window_) {
     history_.push_back(record(subs_.size() - per_window_));
     history_.back().end_time = clock_;
+    since_record_ = 0;
   }
 }
 
@@ -96,23 +144,23 @@ SteadyVerdict SteadyStateMonitor::verdict() const {
     if (!agree(mean, sem, last.phi, last.phi_err)) flux_uniform = false;
   }
 
-  // Long baseline: the latest earlier window that ended at least a quarter of the watched time ago
-  // (the first window while there are only two).
-  const double then = 0.75 * clock_;
-  auto base = history_.begin();
-  for (auto it = history_.begin(); it + 1 < history_.end(); ++it)
-    if (it->end_time <= then) base = it;
-  bool settled = true;
-  v.baseline = clock_ - base->end_time;
-  v.baseline_phi_change = last.phi > 0 ? (last.phi - base->phi) / last.phi : 0;
-  if (!agree(last.phi, last.phi_err, base->phi, base->phi_err)) settled = false;
-  for (std::size_t g = 0; g < std::min(last.content.size(), base->content.size()); ++g) {
-    if (!last.collisional[g]) continue;
-    const double c = last.content[g], dc = std::abs(c - base->content[g]);
-    const double sigma = std::hypot(last.content_err[g], base->content_err[g]);
-    v.max_content_change = std::max(v.max_content_change, c > 0 ? dc / c : INFINITY);
-    v.max_content_change_sigma = std::max(v.max_content_change_sigma, sigma > 0 ? dc / sigma : INFINITY);
-    if (!agree(c, last.content_err[g], base->content[g], base->content_err[g])) settled = false;
+  // Long baseline: over the last half of the watched time, Phi in its second quarter against its first,
+  // and the trend of every group's content (at least min_trend_windows windows for a line and its error).
+  const auto half = windows_ending_in(0.5 * clock_, clock_);
+  bool settled = half.size() >= min_trend_windows;
+  if (settled) {
+    v.baseline = clock_ - (half.front()->end_time - half.front()->time);
+    const auto [phi_recent, phi_recent_err] = pooled_phi(windows_ending_in(0.75 * clock_, clock_));
+    const auto [phi_before, phi_before_err] = pooled_phi(windows_ending_in(0.5 * clock_, 0.75 * clock_));
+    v.baseline_phi_change = phi_recent > 0 ? (phi_recent - phi_before) / phi_recent : 0;
+    if (!agree(phi_recent, phi_recent_err, phi_before, phi_before_err)) settled = false;
+    for (std::size_t g = 0; g < half.back()->content.size(); ++g) {
+      const Trend t = content_trend(half, g);
+      const double change = std::abs(t.change);
+      v.max_content_change = std::max(v.max_content_change, t.mean > 0 ? change / t.mean : INFINITY);
+      v.max_content_change_sigma = std::max(v.max_content_change_sigma, t.change_err > 0 ? change / t.change_err : INFINITY);
+      if (change > std::max(0.01 * t.mean, 3 * t.change_err)) settled = false;
+    }
   }
   v.steady = phi_stationary && flux_uniform && settled;
   return v;
@@ -122,8 +170,8 @@ std::string SteadyVerdict::describe() const {
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "4 pi r^2 n u within %.2f%% (%.1f sigma) of Phi everywhere; Phi/Phi00 = %.4g +- %.2g, change "
-                "over the last window %.2g +- %.2g; over the last %.3g R0/C0 Phi changed by %.2f%% and the gas "
-                "content of the radial groups by at most %.2f%% (%.1f sigma)",
+                "over the last window %.2g +- %.2g; over the last %.3g R0/C0 Phi changed by %.2f%% (second quarter "
+                "against first) and the trend of the gas content of the radial groups is at most %.2f%% (%.1f sigma)",
                 100 * max_flux_deviation, max_flux_deviation_sigma, phi, phi_err, phi_change, phi_change_err,
                 baseline, 100 * baseline_phi_change, 100 * max_content_change, max_content_change_sigma);
   return buf;

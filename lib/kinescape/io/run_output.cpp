@@ -148,6 +148,14 @@ void write_run_outputs(const std::string& dir, const dsmc::Simulation& sim, cons
     }
     write_atomically(fs::path(dir) / ("vdf_r" + format("%g", h.radius) + ".dat"), t);
   }
+  // The batch series behind Phi's error bar, so a drift across the sampling is there to see.
+  std::string batches = "# kinescape sampling batches (batch means give Phi's error bar), lambda0 = " +
+                        format("%.10g", cfg.lambda0) + ", Kn0 = " + format("%.10g", cfg.kn0) +
+                        "\n# batch t_end_R0C0 phi_Phi00 energy_escape\n";
+  for (std::size_t b = 0; b < sim.batch_end_times().size(); ++b)
+    batches += std::to_string(b) + " " + format("%.9g", sim.batch_end_times()[b]) + " " +
+               format("%.9g", sim.phi_batches().values[b]) + " " + format("%.9g", sim.energy_batches().values[b]) + "\n";
+  write_atomically(fs::path(dir) / "batches.dat", batches);
   write_atomically(fs::path(dir) / "run.json", run_record(sim, s).dump(2) + "\n");
 }
 
