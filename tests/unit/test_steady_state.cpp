@@ -34,14 +34,16 @@ class Series {
 
   SubWindow next() {
     const double mid = (count_ + 0.5) * sub_time;
-    SubWindow s{sub_time, escapes_(count_), {}, {}};
+    SubWindow s{sub_time, escapes_(count_), {}, {}, {}};
     for (std::size_t g = 0; g < group_sizes.size(); ++g) {
       s.group_flux.push_back(phi * flux_factor_[g] * (1 + noise_(rng_)));
       s.group_content.push_back(group_sizes[g] * shape_(mid) * (1 + noise_(rng_)));
+      s.group_knudsen.push_back(knudsen);
     }
     ++count_;
     return s;
   }
+  double knudsen = 0.5;  // l / r of every group: collisional unless a test says otherwise
   void feed(SteadyStateMonitor& m, int subs) {
     for (int k = 0; k < subs; ++k) m.add(next());
   }
@@ -103,6 +105,14 @@ TEST_CASE("steady state: a 10% linear rise over the watched time is caught on th
   CHECK(v.baseline == Approx(80.0).epsilon(1e-9).scale(0));
   CHECK(v.max_content_change == Approx(0.1 * 80 / 160 / (1 + 0.1 * 120 / 160)).epsilon(0.02).scale(0));
   CHECK(v.max_content_change_sigma > 3);
+
+  // In a gas with no collisional group (l / r >= 1 everywhere) the same rise does not hold the verdict.
+  SteadyStateMonitor free_gas(per_window, weight_rate);
+  Series rarefied(rise);
+  rarefied.knudsen = 2;
+  rarefied.feed(free_gas, 40 * per_window);
+  CHECK(free_gas.verdict().steady);
+  CHECK(free_gas.verdict().max_content_change == 0);
 }
 
 TEST_CASE("steady state: an exponential filling (tau = 20) becomes steady only late, within 1% of its end") {
@@ -155,7 +165,7 @@ TEST_CASE("steady state: Phi's error is Poisson, and an empty window carries the
   for (int k = 0; k < 64; ++k) {
     const int in_window = k % 8;
     const double escaped = ((k / 8) % 2 == 0 ? in_window < 4 : in_window == 0) ? 1.0 : 0.0;
-    rare.add({sub_time, escaped, {2.5 * weight_rate / 4, 2.5 * weight_rate / 4}, {1e6, 2e5}});
+    rare.add({sub_time, escaped, {2.5 * weight_rate / 4, 2.5 * weight_rate / 4}, {1e6, 2e5}, {0.5, 0.5}});
   }
   const SteadyVerdict r = rare.verdict();
   CHECK(r.phi == Approx(weight_rate / 4).epsilon(1e-12).scale(0));
@@ -166,7 +176,7 @@ TEST_CASE("steady state: Phi's error is Poisson, and an empty window carries the
   // No escapes while the groups carry an outward flux of 50 counts per window: Phi = 0 +- 1 count is not
   // a converged zero.
   SteadyStateMonitor empty(per_window, weight_rate);
-  for (int k = 0; k < 64; ++k) empty.add({sub_time, 0.0, {50 * weight_rate / 4, 50 * weight_rate / 4}, {1e6, 2e5}});
+  for (int k = 0; k < 64; ++k) empty.add({sub_time, 0.0, {50 * weight_rate / 4, 50 * weight_rate / 4}, {1e6, 2e5}, {0.5, 0.5}});
   const SteadyVerdict e = empty.verdict();
   CHECK(e.phi == 0);
   CHECK(e.phi_err == Approx(weight_rate / 4).epsilon(1e-12).scale(0));
@@ -175,7 +185,7 @@ TEST_CASE("steady state: Phi's error is Poisson, and an empty window carries the
 
   // A bound gas: no escapes and no net flux agree with Phi = 0 within the one-count error, so it is steady.
   SteadyStateMonitor bound(per_window, weight_rate);
-  for (int k = 0; k < 64; ++k) bound.add({sub_time, 0.0, {0.0, 0.0}, {1e6, 2e5}});
+  for (int k = 0; k < 64; ++k) bound.add({sub_time, 0.0, {0.0, 0.0}, {1e6, 2e5}, {0.5, 0.5}});
   CHECK(bound.verdict().steady);
   CHECK(bound.verdict().max_flux_deviation_sigma == 0);
 }
@@ -206,29 +216,27 @@ TEST_CASE("steady state: restart_windows() at the re-mesh needs two new windows 
   CHECK(v.max_content_change > 0.015);
 }
 
-TEST_CASE("steady state: a drift that began before a warm-up split is still caught after it") {
-  // 38 windows of the 10% rise at the coarse weight, a split into 4, then 2 windows of the same gas counted at
-  // 1/4 the weight (4x the molecules and escapes): the two new windows agree with each other, but the
-  // baseline reaches back into the warm-up, whose counts the split scaled by 4.
-  const double watched = 40 * per_window * sub_time;
-  const auto rise = [&](double t) { return 1 + 0.1 * t / watched; };
+TEST_CASE("steady state: after a warm-up split the full-resolution gas is watched afresh at its own weight") {
+  // A stationary coarse gas split into 4: 4x the molecules and escapes at 1/4 the weight, so Phi is unchanged;
+  // not steady until the fine gas alone has 7 windows (4 of them in the last half of its watched time).
   SteadyStateMonitor monitor(per_window, weight_rate);
-  Series coarse(rise);
-  coarse.feed(monitor, 38 * per_window);
+  Series(constant).feed(monitor, 38 * per_window);
+  REQUIRE(monitor.verdict().steady);
   monitor.split(4);
-  Series fine([&](double t) { return 4 * rise(t); }, {1, 1, 1}, [](int) { return 4 * escapes_per_sub; });
-  for (int k = 0; k < 38 * static_cast<int>(per_window); ++k) fine.next();
-  fine.feed(monitor, 2 * per_window);
+  CHECK_FALSE(monitor.window_complete());
+  Series fine([](double) { return 4.0; }, {1, 1, 1}, [](int) { return 4 * escapes_per_sub; });
+  fine.feed(monitor, 6 * per_window);
+  CHECK_FALSE(monitor.verdict().steady);
+  fine.feed(monitor, per_window);
   const SteadyVerdict v = monitor.verdict();
-  CHECK_FALSE(v.steady);
-  CHECK(v.baseline > 30);
-  CHECK(v.phi == Approx(escapes_per_sub * weight_rate / sub_time).epsilon(1e-12).scale(0));
-  // A stationary gas split the same way is steady two windows after the split.
-  SteadyStateMonitor still(per_window, weight_rate);
-  Series flat([](double) { return 1.0; });
-  flat.feed(still, 38 * per_window);
-  still.split(4);
-  Series flat_fine([](double) { return 4.0; }, {1, 1, 1}, [](int) { return 4 * escapes_per_sub; });
-  flat_fine.feed(still, 2 * per_window);
-  CHECK(still.verdict().steady);
+  CHECK(v.steady);
+  CHECK(v.phi == Approx(phi).epsilon(1e-12).scale(0));
+  CHECK(v.baseline == Approx(16.0).epsilon(1e-12).scale(0));
+  // A fine gas still filling (the 10% rise per 160 R0/C0 of the test above, x 4) is caught on its own data.
+  SteadyStateMonitor rising(per_window, weight_rate);
+  Series(constant).feed(rising, 38 * per_window);
+  rising.split(4);
+  Series fine_rise([](double t) { return 4 * (1 + 0.1 * t / 40); }, {1, 1, 1}, [](int) { return 4 * escapes_per_sub; });
+  fine_rise.feed(rising, 8 * per_window);
+  CHECK_FALSE(rising.verdict().steady);
 }

@@ -409,6 +409,23 @@ std::vector<double> group_contents(const std::vector<double>& radii, double r1, 
   return count;
 }
 
+/// Local Knudsen number l / r of the same radial groups at their volume-averaged density (infinite for an
+/// empty group or without collisions).
+std::vector<double> group_knudsen(const Profile& p, const ShellMesh& mesh, double r1, double kn0, int groups) {
+  std::vector<double> real(groups, 0), volume(groups, 0), radius(groups, 0);
+  for (std::size_t c = 0; c < p.size(); ++c) {
+    const int g = std::min(groups - 1, static_cast<int>(std::log(p.r[c]) / std::log(r1) * groups));
+    const double v = mesh.volume(static_cast<std::uint32_t>(c));
+    volume[g] += v;
+    radius[g] += v * p.r[c];
+    if (p.molecules[c] > 0) real[g] += p.n[c] * v;
+  }
+  std::vector<double> knudsen(groups, INFINITY);
+  for (int g = 0; g < groups; ++g)
+    if (real[g] > 0) knudsen[g] = kn0 / (real[g] / volume[g]) / (radius[g] / volume[g]);
+  return knudsen;
+}
+
 /// Density interpolated (log-linear) between cell centres of a sampled profile.
 std::function<double(double)> sampled_density(const Profile& p) {
   std::vector<double> r, logn;
@@ -446,8 +463,7 @@ void Simulation::end_transient() {
 void Simulation::split_warmup() {
   // Every warm-up molecule becomes warmup_split_ molecules of 1/warmup_split_ the weight. The copies
   // share a position and velocity until their first collisions (or their exit, in the exosphere); the
-  // full-resolution gas must then prove steady again over two new windows and over the long baseline,
-  // which reaches back into the warm-up.
+  // full-resolution gas must then prove steady again, watched afresh (SteadyStateMonitor::split).
   const auto k = static_cast<std::size_t>(warmup_split_);
   const std::size_t n = parts_.size();
   parts_.resize(n * k);
@@ -475,7 +491,8 @@ bool Simulation::advance_transient() {
   if (window_time_ < sub_time) return false;
   const Profile sub = make_profile(mesh_, window_, weight_);
   monitor_.add({window_time_, window_escaped_, group_fluxes(sub, config_.r1, flux_groups),
-                group_contents(parts_.r, config_.r1, flux_groups)});
+                group_contents(parts_.r, config_.r1, flux_groups),
+                group_knudsen(sub, mesh_, config_.r1, config_.collisions ? config_.kn0 : INFINITY, flux_groups)});
   last_window_.merge(window_);
   reset_window();
   if (!monitor_.window_complete()) return true;

@@ -40,8 +40,13 @@ WindowRecord SteadyStateMonitor::record(std::size_t begin) const {
   w.phi = scale_ * n / t;
   w.phi_err = scale_ * std::sqrt(std::max(n, 1.0)) / t;
   const std::size_t groups = subs_[begin].group_content.size();
-  for (std::size_t g = 0; g < groups; ++g)
+  for (std::size_t g = 0; g < groups; ++g) {
     w.content.push_back(mean_and_error(begin, per_window_, [&](std::size_t i) { return subs_[i].group_content[g]; }).first);
+    double knudsen = 0;
+    for (std::size_t i = begin; i < begin + per_window_; ++i)
+      knudsen = std::max(knudsen, g < subs_[i].group_knudsen.size() ? subs_[i].group_knudsen[g] : INFINITY);
+    w.knudsen.push_back(knudsen);
+  }
   return w;
 }
 
@@ -100,11 +105,9 @@ SteadyStateMonitor::Trend SteadyStateMonitor::content_trend(const std::vector<co
 
 void SteadyStateMonitor::split(double factor) {
   restart_windows();
+  history_.clear();
+  clock_ = 0;
   scale_ /= factor;
-  for (auto& w : history_) {
-    w.escaped *= factor;
-    for (auto& c : w.content) c *= factor;
-  }
 }
 
 void SteadyStateMonitor::add(SubWindow sub) {
@@ -154,7 +157,11 @@ SteadyVerdict SteadyStateMonitor::verdict() const {
     const auto [phi_before, phi_before_err] = pooled_phi(windows_ending_in(0.5 * clock_, 0.75 * clock_));
     v.baseline_phi_change = phi_recent > 0 ? (phi_recent - phi_before) / phi_recent : 0;
     if (!agree(phi_recent, phi_recent_err, phi_before, phi_before_err)) settled = false;
-    for (std::size_t g = 0; g < half.back()->content.size(); ++g) {
+    // A gas with no collisional group (l / r < 1) is free-molecular throughout: nothing below its orbits
+    // to act back on, so their slow filling through rare collisions does not decide Phi.
+    bool collisional = false;
+    for (double kn : half.back()->knudsen) collisional = collisional || kn < 1;
+    for (std::size_t g = 0; collisional && g < half.back()->content.size(); ++g) {
       const Trend t = content_trend(half, g);
       const double change = std::abs(t.change);
       v.max_content_change = std::max(v.max_content_change, t.mean > 0 ? change / t.mean : INFINITY);

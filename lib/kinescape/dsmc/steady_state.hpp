@@ -13,7 +13,10 @@
 // ~7 tau, within ~1% of its end state. The exosphere takes part: at lambda0 = 10 (Kn0 = 3e-3, R1 = 12) the
 // orbits whose periapsis lies above the exobase fill only through rare collisions, over
 // ~100 R0/C0; as they fill, the exobase loses less energy, warms by 2%, and Phi rises by 40% (measured,
-// see paper.md "Steady state and error bars").
+// see paper.md "Steady state and error bars"); the drift showed in groups with l / r > 10. Only a gas with
+// no collisional group at all (l / r < 1 nowhere: Kn0 >~ 1) skips the content test: its satellite orbits fill
+// for thousands of R0/C0 with nothing below to act back on (lambda0 = 1, Kn0 = 10: content +21% over 45 R0/C0
+// at t = 86, while Phi/Phi00 = 0.744 +- 0.007 agrees with the collisionless 0.736).
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -27,6 +30,7 @@ struct SubWindow {
   double escaped = 0;               // simulated escapes in it
   std::vector<double> group_flux;   // mean 4 pi r^2 n u per radial group, Phi00
   std::vector<double> group_content;  // number of simulated molecules per radial group (at its end)
+  std::vector<double> group_knudsen;  // local Knudsen number l / r of each group
 };
 
 /// One complete window, kept for the long-baseline comparison.
@@ -36,6 +40,7 @@ struct WindowRecord {
   double escaped = 0;   // simulated escapes, at the current weight
   double phi = 0, phi_err = 0;
   std::vector<double> content;  // per radial group: mean number of simulated molecules
+  std::vector<double> knudsen;  // per radial group: largest l / r over the window
 };
 
 struct SteadyVerdict {
@@ -63,8 +68,10 @@ class SteadyStateMonitor {
   SteadyVerdict verdict() const;
   void rescale(double weight_rate) { scale_ = weight_rate; }
   /// The gas was split: every molecule became `factor` molecules of 1/factor the weight (so weight_rate is
-  /// divided by it). The sub-windows, counted at the old weight, are dropped; the long-baseline history is
-  /// kept, its counts multiplied by factor, so a drift that began before the split is still seen after it.
+  /// divided by it). The full-resolution gas is watched afresh (sub-windows, history and clock dropped): the
+  /// warm-up already passed the long-baseline test over its own last half, and a coarse state that differs
+  /// slightly from the fine one would otherwise keep the trend test failing until the split leaves the half
+  /// (measured: lambda0 = 2, Kn0 = 0.01, R1 = 12 split at t = 830 R0/C0).
   void split(double factor);
   /// Start two fresh windows (after the mesh and step changed at the re-adaptation) but keep the
   /// long-baseline history and the clock: the gas is the same, and a slow drift that began before must
@@ -84,6 +91,7 @@ class SteadyStateMonitor {
       io.pod(s.escaped);
       io.vec(s.group_flux);
       io.vec(s.group_content);
+      io.vec(s.group_knudsen);
     }
     io.pod(clock_);
     io.pod(since_record_);
@@ -97,6 +105,7 @@ class SteadyStateMonitor {
       io.pod(w.phi);
       io.pod(w.phi_err);
       io.vec(w.content);
+      io.vec(w.knudsen);
     }
   }
 
