@@ -18,6 +18,9 @@ if [ "$rc" -ne 4 ]; then echo "FAIL: first part exited $rc, expected 4 (interrup
 test -f split/checkpoint.bin
 "$K" run "${args[@]}" --progress never --out split --resume 2>/dev/null
 cmp whole/profile.dat split/profile.dat
+cmp whole/batches.dat split/batches.dat
+# batches.dat holds one row per batch that run.json counts.
+test "$(grep -vc '^#' whole/batches.dat)" = "$(jq '.batches | floor' whole/run.json)"
 diff <(grep -v wall_seconds whole/run.json) <(grep -v wall_seconds split/run.json)
 test ! -e split/checkpoint.bin
 echo "resumed run identical to the uninterrupted one"
