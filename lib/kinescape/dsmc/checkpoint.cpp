@@ -15,7 +15,7 @@ namespace kinescape::dsmc {
 
 namespace {
 
-constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '3'};
+constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '4'};
 
 class Writer {
  public:
@@ -149,6 +149,12 @@ void moments(IO& io, Moments& m) {
   io.pod(self.verdict_.phi_change_err);                                                              \
   io.pod(self.verdict_.max_flux_deviation);                                                          \
   io.pod(self.verdict_.max_flux_deviation_sigma);                                                    \
+  io.pod(self.verdict_.baseline);                                                                    \
+  io.pod(self.verdict_.baseline_phi_change);                                                         \
+  io.pod(self.verdict_.max_content_change);                                                          \
+  io.pod(self.verdict_.max_content_change_sigma);                                                    \
+  io.pod(self.batches_stationary_);                                                                  \
+  io.pod(self.sampling_restarts_);                                                                   \
   io.pod(self.remeshed_);                                                                            \
   io.pod(self.transient_steady_);                                                                    \
   io.pod(self.out_of_time_);                                                                         \

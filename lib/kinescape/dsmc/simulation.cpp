@@ -11,7 +11,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
+#include <string>
+#include <tuple>
 
 namespace kinescape::dsmc {
 
@@ -456,8 +459,18 @@ void Simulation::end_transient() {
   n_batch_sq_.assign(cells, 0);
   flux_batch_sum_.assign(cells, 0);
   flux_batch_sq_.assign(cells, 0);
+  phi_batches_.values.clear();
+  energy_batches_.values.clear();
+  batch_end_times_.clear();
   reset_window();
   if (!transient_steady_) phase_ = Phase::done;
+}
+
+std::pair<double, double> Simulation::batch_drift() const {
+  const auto& v = phi_batches_.values;
+  const auto half = static_cast<std::ptrdiff_t>(v.size() / 2);
+  const BatchSeries first{{v.begin(), v.begin() + half}}, second{{v.begin() + half, v.end()}};
+  return {second.mean() - first.mean(), std::hypot(first.standard_error(), second.standard_error())};
 }
 
 void Simulation::split_warmup() {
@@ -531,8 +544,21 @@ bool Simulation::advance_sampling() {
   finish_batch();
   const auto nb = static_cast<int>(phi_batches_.values.size());
   const double phi = phi_batches_.mean(), err = phi_batches_.standard_error();
-  if ((nb >= config_.min_batches && phi > 0 && err <= config_.target_error * phi) || nb >= config_.max_batches)
-    phase_ = Phase::done;
+  const bool converged = nb >= config_.min_batches && phi > 0 && err <= config_.target_error * phi;
+  if (!converged && nb < config_.max_batches) return true;
+  // The escape rate must also be stationary across the sampling: its two halves agree within 2 sigma (a
+  // restart only costs time, so the test is strict: 5% of stationary runs sample twice).
+  // A bound atmosphere can pass the transient's tests while still relaxing where its statistics are thin
+  // (measured: lambda0 = 12, Kn0 = 3e-3, R1 = 6 sampled Phi/Phi00 = 0.79(16)e-4 over its first third and
+  // 1.6(2)e-4 over the rest). Then the sampling so far is treated as transient and starts again.
+  const auto [drift, drift_err] = batch_drift();
+  batches_stationary_ = std::abs(drift) <= 2 * drift_err;
+  if (!batches_stationary_ && converged && sampling_restarts_ < max_sampling_restarts) {
+    ++sampling_restarts_;
+    end_transient();
+    return true;
+  }
+  phase_ = Phase::done;
   return true;
 }
 
@@ -574,8 +600,15 @@ RunSummary Simulation::summary() {
   RunSummary s;
   s.time_transient = transient_time_;
   s.time_warmup = warmup_time_;
-  s.steady = transient_steady_;
-  s.steady_reason = (s.steady ? "steady: " : "NOT steady: ") + verdict_.describe() +
+  s.steady = transient_steady_ && batches_stationary_;
+  std::tie(s.batch_drift, s.batch_drift_err) = batch_drift();
+  s.sampling_restarts = sampling_restarts_;
+  char drift[256];
+  std::snprintf(drift, sizeof drift,
+                "; across the sampling the second half of the batches differs from the first by %.3g +- %.2g%s",
+                s.batch_drift, s.batch_drift_err,
+                sampling_restarts_ > 0 ? (" (sampling restarted " + std::to_string(sampling_restarts_) + " times)").c_str() : "");
+  s.steady_reason = (s.steady ? "steady: " : "NOT steady: ") + verdict_.describe() + drift +
                     (out_of_time_ ? " (stopped by --max-time)" : "");
   s.flux_max_deviation = verdict_.max_flux_deviation;
   s.time_sampling = time_ - transient_time_;

@@ -52,6 +52,8 @@ struct RunSummary {
   std::size_t cells = 0, molecules_final = 0;
   double max_separation_over_mfp = 0;             // mean collision partner separation / local l (max over cells)
   double batches = 0, batch_autocorrelation = 0;
+  double batch_drift = 0, batch_drift_err = 0;    // mean Phi/Phi00 of the second half of the batches minus the first
+  int sampling_restarts = 0;                      // samplings discarded because Phi drifted across them
   double flux_max_deviation = 0;                  // max |4 pi r^2 n u / Phi - 1| over the sampled domain
   double wall_seconds = 0;
 };
@@ -120,6 +122,9 @@ class Simulation {
   bool advance_sampling();   // one step; true at a batch boundary
   void split_warmup();  // end of the coarse warm-up: every molecule split into warmup_split_
   void end_transient();
+  /// Second half of the batch series' mean Phi minus the first half's, and the combined standard error.
+  std::pair<double, double> batch_drift() const;
+  static constexpr int max_sampling_restarts = 4;
   ProgressInfo progress_info() const;
   RunSummary summary();
 
@@ -150,6 +155,8 @@ class Simulation {
   SteadyVerdict verdict_;
   CellMoments last_window_;  // the current steadiness window (for the re-adaptation)
   bool remeshed_ = false, transient_steady_ = false, out_of_time_ = false, interrupted_ = false;
+  bool batches_stationary_ = true;  // the two halves of the batch series agreed when sampling stopped
+  int sampling_restarts_ = 0;       // samplings discarded because their halves disagreed
   double transient_time_ = 0, wall_before_ = 0;
   int warmup_split_ = 1;    // molecules per warm-up molecule still to come (1: warm-up over or none)
   double warmup_time_ = 0;  // simulated time at the end of the warm-up

@@ -96,6 +96,9 @@ nlohmann::ordered_json run_record(const dsmc::Simulation& sim, const dsmc::RunSu
   j["time_sampling"] = s.time_sampling;
   j["batches"] = s.batches;
   j["batch_autocorrelation"] = s.batch_autocorrelation;
+  j["batch_drift"] = s.batch_drift;
+  j["batch_drift_err"] = s.batch_drift_err;
+  j["sampling_restarts"] = s.sampling_restarts;
   j["dt"] = s.dt;
   j["dt_over_collision_time"] = std::isfinite(s.dt_collision_time) ? s.dt / s.dt_collision_time : 0.0;
   j["weight"] = s.weight;
