@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
       return cli::exit_ok;
     }
     if (name == "--version") {
-      std::cout << "kinescape " << kinescape::version << " (" << kinescape::git_revision << ")\n";
+      std::cout << "kinescape " << kinescape::version << " (" << kinescape::git_revision << ", engine "
+                << kinescape::engine_digest << ")\n";
       return cli::exit_ok;
     }
     for (const auto& s : std::span(subcommands))

@@ -6,6 +6,7 @@
 #include "kinescape/analytic/jeans.hpp"
 #include "kinescape/bodies/escape_table.hpp"
 #include "kinescape/bodies/regime.hpp"
+#include "kinescape/version.hpp"
 #include "kinescape/error.hpp"
 
 #include <boost/math/tools/roots.hpp>
@@ -71,7 +72,8 @@ nlohmann::json fake_run(const dsmc::RunConfig& c, double phi, double phi_err, do
   resolved.resolve();
   return {{"lambda0", c.lambda0}, {"kn0", c.kn0}, {"steady", true}, {"phi_over_phi00", phi},
           {"phi_over_phi00_err", phi_err}, {"energy_escape", 3 * phi}, {"energy_escape_err", 3 * phi_err},
-          {"r_exo", 2.0}, {"phi_jeans_over_phi00", phi / 2}, {"batches", batches}, {"config", resolved.to_json()}};
+          {"r_exo", 2.0}, {"phi_jeans_over_phi00", phi / 2}, {"batches", batches}, {"config", resolved.to_json()},
+          {"engine_digest", kinescape::engine_digest}};
 }
 
 void write_run(const fs::path& dir, const nlohmann::json& run) {
@@ -247,7 +249,7 @@ TEST_CASE("add_runs stores sources relative to the table, combines repeated runs
   fs::remove_all(dir);
 }
 
-TEST_CASE("a finished run is reused only for the same configuration (threads and max-time aside) and target") {
+TEST_CASE("a finished run is reused only for the same configuration (threads and max-time aside), engine and target") {
   const fs::path dir = scratch("reuse");
   dsmc::RunConfig c;
   c.lambda0 = 2;
@@ -266,6 +268,13 @@ TEST_CASE("a finished run is reused only for the same configuration (threads and
   write_run(dir, fake_run(c, 0.5, 0.05, c.max_batches));  // used every batch: rerunning gives the same
   CHECK(reusable_run(dir.string(), c).has_value());
   CHECK_FALSE(reusable_run((dir / "absent").string(), c).has_value());
+  nlohmann::json older = fake_run(c, 0.5, 0.004);  // made by other engine code, or before runs recorded it
+  older["engine_digest"] = "0123456789abcdef";
+  write_run(dir, older);
+  CHECK_FALSE(reusable_run(dir.string(), c).has_value());
+  older.erase("engine_digest");
+  write_run(dir, older);
+  CHECK_FALSE(reusable_run(dir.string(), c).has_value());
   fs::remove_all(dir);
 }
 

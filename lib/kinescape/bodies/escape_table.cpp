@@ -6,6 +6,7 @@
 #include "kinescape/error.hpp"
 #include "kinescape/io/run_output.hpp"
 #include "kinescape/io/text.hpp"
+#include "kinescape/version.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -457,6 +458,7 @@ std::optional<nlohmann::json> reusable_run(const std::string& dir, dsmc::RunConf
     j->erase("max_time");
   }
   if (want != have) return std::nullopt;
+  if (run.value("engine_digest", std::string()) != engine_digest) return std::nullopt;  // other engine code
   try {
     const double phi = optional_number(run, "phi_over_phi00"), err = optional_number(run, "phi_over_phi00_err");
     const bool reached = phi > 0 && err <= config.target_error * phi;

@@ -95,7 +95,8 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
                                   const std::string& table_dir);
 
 /// The run.json in dir if it was made with config (compared after resolve(), ignoring threads and max_time,
-/// which change neither the physics nor the numerics) and reached its target error; else nothing.
+/// which change neither the physics nor the numerics) by this engine (same engine_digest) and reached its
+/// target error; else nothing.
 std::optional<nlohmann::json> reusable_run(const std::string& dir, dsmc::RunConfig config);
 
 /// Runs the DSMC case in-process as `kinescape run` does and writes its outputs (profile.dat, run.json)

@@ -110,6 +110,7 @@ nlohmann::ordered_json run_record(const dsmc::Simulation& sim, const dsmc::RunSu
   j["config"] = cfg.to_json();
   j["kinescape_version"] = version;
   j["git_revision"] = git_revision;
+  j["engine_digest"] = engine_digest;
   j["compiler"] = compiler;
   j["boost_version"] = boost_version;
   return j;
