@@ -58,6 +58,12 @@ double BatchSeries::standard_error() const {
   return std::sqrt(s2 / (n - 1) / n) * std::sqrt((1 + rho) / (1 - rho));
 }
 
+std::pair<double, double> BatchSeries::half_difference() const {
+  const auto half = static_cast<std::ptrdiff_t>(values.size() / 2);
+  const BatchSeries first{{values.begin(), values.begin() + half}}, second{{values.begin() + half, values.end()}};
+  return {second.mean() - first.mean(), std::hypot(first.standard_error(), second.standard_error())};
+}
+
 double BatchSeries::lag1_autocorrelation() const {
   if (values.size() < 3) return 0;
   const double m = mean();
@@ -466,13 +472,6 @@ void Simulation::end_transient() {
   if (!transient_steady_) phase_ = Phase::done;
 }
 
-std::pair<double, double> Simulation::batch_drift() const {
-  const auto& v = phi_batches_.values;
-  const auto half = static_cast<std::ptrdiff_t>(v.size() / 2);
-  const BatchSeries first{{v.begin(), v.begin() + half}}, second{{v.begin() + half, v.end()}};
-  return {second.mean() - first.mean(), std::hypot(first.standard_error(), second.standard_error())};
-}
-
 void Simulation::split_warmup() {
   // Every warm-up molecule becomes warmup_split_ molecules of 1/warmup_split_ the weight. The copies
   // share a position and velocity until their first collisions (or their exit, in the exosphere); the
@@ -551,7 +550,7 @@ bool Simulation::advance_sampling() {
   // A bound atmosphere can pass the transient's tests while still relaxing where its statistics are thin
   // (measured: lambda0 = 12, Kn0 = 3e-3, R1 = 6 sampled Phi/Phi00 = 0.79(16)e-4 over its first third and
   // 1.6(2)e-4 over the rest). Then the sampling so far is treated as transient and starts again.
-  const auto [drift, drift_err] = batch_drift();
+  const auto [drift, drift_err] = phi_batches_.half_difference();
   batches_stationary_ = std::abs(drift) <= 2 * drift_err;
   if (!batches_stationary_ && converged && sampling_restarts_ < max_sampling_restarts) {
     ++sampling_restarts_;
@@ -601,7 +600,7 @@ RunSummary Simulation::summary() {
   s.time_transient = transient_time_;
   s.time_warmup = warmup_time_;
   s.steady = transient_steady_ && batches_stationary_;
-  std::tie(s.batch_drift, s.batch_drift_err) = batch_drift();
+  std::tie(s.batch_drift, s.batch_drift_err) = phi_batches_.half_difference();
   s.sampling_restarts = sampling_restarts_;
   char drift[256];
   std::snprintf(drift, sizeof drift,

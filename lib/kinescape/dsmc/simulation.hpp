@@ -36,6 +36,8 @@ struct BatchSeries {
   double mean() const;
   double standard_error() const;  // of the mean, corrected for lag-1 autocorrelation
   double lag1_autocorrelation() const;
+  /// The second half's mean minus the first half's, and the combined standard error (a drift test).
+  std::pair<double, double> half_difference() const;
 };
 
 struct RunSummary {
@@ -122,8 +124,6 @@ class Simulation {
   bool advance_sampling();   // one step; true at a batch boundary
   void split_warmup();  // end of the coarse warm-up: every molecule split into warmup_split_
   void end_transient();
-  /// Second half of the batch series' mean Phi minus the first half's, and the combined standard error.
-  std::pair<double, double> batch_drift() const;
   static constexpr int max_sampling_restarts = 4;
   ProgressInfo progress_info() const;
   RunSummary summary();

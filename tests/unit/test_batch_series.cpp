@@ -1,0 +1,38 @@
+#include "kinescape/dsmc/simulation.hpp"
+
+#include <doctest/doctest.h>
+
+#include <boost/random/mersenne_twister.hpp>
+#include <boost/random/normal_distribution.hpp>
+#include <cmath>
+
+using kinescape::dsmc::BatchSeries;
+
+namespace {
+
+/// 200 batches of mean 1 and scatter 0.05, plus `step` added to the second half.
+BatchSeries series(double step) {
+  boost::random::mt19937 rng(5);
+  boost::random::normal_distribution<double> noise(0.0, 0.05);
+  BatchSeries s;
+  for (int i = 0; i < 200; ++i) s.values.push_back(1 + noise(rng) + (i >= 100 ? step : 0.0));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("batch series: the halves of a stationary series agree within their error, a 3% step does not") {
+  // Each half's mean has error 0.05 / sqrt(100) = 0.005, the difference sqrt(2) x 0.005 = 0.0071.
+  const auto [flat, flat_err] = series(0.0).half_difference();
+  CHECK(flat_err == doctest::Approx(0.0071).epsilon(0.2).scale(0));
+  CHECK(std::abs(flat) < 2 * flat_err);  // what Simulation requires before it accepts a sampling
+  const auto [step, step_err] = series(0.03).half_difference();
+  CHECK(step == doctest::Approx(0.03 + flat).epsilon(1e-9).scale(0));
+  CHECK(std::abs(step) > 2 * step_err);  // the sampling would be discarded and restarted
+}
+
+TEST_CASE("batch series: fewer than four batches leave the halves' difference without a finite error") {
+  BatchSeries s;
+  s.values = {1.0, 1.1, 0.9};
+  CHECK_FALSE(std::isfinite(s.half_difference().second));
+}
