@@ -395,12 +395,17 @@ void Simulation::finish_batch() {
 
 namespace {
 
+/// The radial group of radius r among `groups` equally spaced in log r over [R0, r1].
+int radial_group(double r, double r1, int groups) {
+  return std::clamp(static_cast<int>(std::log(r) / std::log(r1) * groups), 0, groups - 1);
+}
+
 /// Mean 4 pi r^2 n u in `groups` radial groups equally spaced in log r (molecule-weighted; NaN if empty).
 std::vector<double> group_fluxes(const Profile& p, double r1, int groups) {
   std::vector<double> sum(groups, 0), w(groups, 0);
   for (std::size_t c = 0; c < p.size(); ++c) {
     if (p.molecules[c] <= 0) continue;
-    const int g = std::min(groups - 1, static_cast<int>(std::log(p.r[c]) / std::log(r1) * groups));
+    const int g = radial_group(p.r[c], r1, groups);
     sum[g] += p.flux[c] * p.molecules[c];
     w[g] += p.molecules[c];
   }
@@ -413,8 +418,7 @@ std::vector<double> group_fluxes(const Profile& p, double r1, int groups) {
 /// by cell, whose centres move when the mesh is re-adapted: the long-baseline history spans that change).
 std::vector<double> group_contents(const std::vector<double>& radii, double r1, int groups) {
   std::vector<double> count(groups, 0);
-  const double scale = groups / std::log(r1);
-  for (double r : radii) ++count[std::clamp(static_cast<int>(std::log(r) * scale), 0, groups - 1)];
+  for (double r : radii) ++count[radial_group(r, r1, groups)];
   return count;
 }
 
@@ -423,7 +427,7 @@ std::vector<double> group_contents(const std::vector<double>& radii, double r1, 
 std::vector<double> group_knudsen(const Profile& p, const ShellMesh& mesh, double r1, double kn0, int groups) {
   std::vector<double> real(groups, 0), volume(groups, 0), radius(groups, 0);
   for (std::size_t c = 0; c < p.size(); ++c) {
-    const int g = std::min(groups - 1, static_cast<int>(std::log(p.r[c]) / std::log(r1) * groups));
+    const int g = radial_group(p.r[c], r1, groups);
     const double v = mesh.volume(static_cast<std::uint32_t>(c));
     volume[g] += v;
     radius[g] += v * p.r[c];
@@ -602,12 +606,12 @@ RunSummary Simulation::summary() {
   s.steady = transient_steady_ && batches_stationary_;
   std::tie(s.batch_drift, s.batch_drift_err) = phi_batches_.half_difference();
   s.sampling_restarts = sampling_restarts_;
-  char drift[256];
-  std::snprintf(drift, sizeof drift,
-                "; across the sampling the second half of the batches differs from the first by %.3g +- %.2g%s",
-                s.batch_drift, s.batch_drift_err,
-                sampling_restarts_ > 0 ? (" (sampling restarted " + std::to_string(sampling_restarts_) + " times)").c_str() : "");
-  s.steady_reason = (s.steady ? "steady: " : "NOT steady: ") + verdict_.describe() + drift +
+  char drift[160];
+  std::snprintf(drift, sizeof drift, "; across the sampling the second half of the batches differs from the first by %.3g +- %.2g",
+                s.batch_drift, s.batch_drift_err);
+  const std::string restarts =
+      sampling_restarts_ > 0 ? " (sampling restarted " + std::to_string(sampling_restarts_) + " times)" : "";
+  s.steady_reason = (s.steady ? "steady: " : "NOT steady: ") + verdict_.describe() + drift + restarts +
                     (out_of_time_ ? " (stopped by --max-time)" : "");
   s.flux_max_deviation = verdict_.max_flux_deviation;
   s.time_sampling = time_ - transient_time_;

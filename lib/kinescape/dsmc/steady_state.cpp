@@ -77,20 +77,20 @@ SteadyStateMonitor::Trend SteadyStateMonitor::content_trend(const std::vector<co
   // gas at lambda0 = 5 scatters less around the line than that over 10 windows, and the residual error
   // alone then fails a stationary gas at 6 sigma).
   const auto m = static_cast<double>(in.size());
+  const auto mid = [](const WindowRecord* w) { return w->end_time - w->time / 2; };
   double tm = 0, cm = 0;
   for (const auto* w : in) {
-    tm += (w->end_time - w->time / 2) / m;
+    tm += mid(w) / m;
     cm += w->content[g] / m;
   }
   double stt = 0, stc = 0;
   for (const auto* w : in) {
-    const double dt = w->end_time - w->time / 2 - tm;
-    stt += dt * dt;
-    stc += dt * (w->content[g] - cm);
+    stt += (mid(w) - tm) * (mid(w) - tm);
+    stc += (mid(w) - tm) * (w->content[g] - cm);
   }
   const double slope = stc / stt;
   std::vector<double> res;
-  for (const auto* w : in) res.push_back(w->content[g] - cm - slope * (w->end_time - w->time / 2 - tm));
+  for (const auto* w : in) res.push_back(w->content[g] - cm - slope * (mid(w) - tm));
   double ss = 0, lag = 0;
   for (std::size_t i = 0; i < res.size(); ++i) {
     ss += res[i] * res[i];
