@@ -19,7 +19,6 @@ find_package(Boost 1.74 CONFIG REQUIRED COMPONENTS program_options)
 find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_library(kinescape_warnings INTERFACE)
 target_compile_options(kinescape_warnings INTERFACE -Wall -Wextra -Wpedantic

@@ -23,16 +23,14 @@ build: deps configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 # Fast suites (labels unit and validation); a filter that selects nothing is an error.
-# Tests run two at a time with two threads each: OpenMP threads must sleep, not spin, when they wait,
-# or oversubscribed cores stall each other (measured: 40x slower).
 test: build
-	cd $(BUILD) && OMP_WAIT_POLICY=passive ctest -LE slow --no-tests=error --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest -LE slow --no-tests=error --output-on-failure -j $(JOBS)
 
 test-slow: build
-	cd $(BUILD) && OMP_WAIT_POLICY=passive ctest -L slow --no-tests=error --output-on-failure
+	cd $(BUILD) && ctest -L slow --no-tests=error --output-on-failure
 
 test-all: build
-	cd $(BUILD) && OMP_WAIT_POLICY=passive ctest --no-tests=error --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --no-tests=error --output-on-failure -j $(JOBS)
 
 demo: build
 	$(CLI) demo

@@ -209,8 +209,11 @@ int run_run(int argc, char** argv) {
   else
     std::fprintf(stderr, "kinescape run: dt = %.4g R0/C0 (collisionless: a thermal molecule crosses the first cell in "
                  "about 1/step-factor steps)\n", s.dt);
+  if (s.step_levels_used > 1)
+    std::fprintf(stderr, "kinescape run: cell-local steps: %d levels, up to %.4g R0/C0 (weight x %.0f) where the collision "
+                 "time allows\n", s.step_levels_used, s.dt_max, s.dt_max / s.dt);
   std::fprintf(stderr,
-               "kinescape run: %zu cells; weight %.4g n0 R0^3 per simulated molecule\n"
+               "kinescape run: %zu cells; weight %.4g n0 R0^3 per simulated molecule (at the shortest step)\n"
                "kinescape run: %s\n"
                "kinescape run: Phi/Phi00 = %.6g +- %.2g (%.0f batches, lag-1 autocorrelation %.2f); wall %.1f s; "
                "%.3g particle-steps (%.1f ns each)\n",

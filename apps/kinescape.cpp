@@ -4,9 +4,6 @@
 #include "kinescape/error.hpp"
 #include "kinescape/version.hpp"
 
-#include <unistd.h>
-
-#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <span>
@@ -49,19 +46,8 @@ std::string accepted_names() {
 
 }  // namespace
 
-/// OpenMP threads that spin while they wait stall each other as soon as anything else runs on the
-/// cores (measured: 40 s instead of 1.7 s for a 2-thread run beside two busy processes). libgomp reads
-/// its wait policy before main(), so when the user has not chosen one we set "passive" and re-execute
-/// ourselves once. OMP_WAIT_POLICY=active in the environment keeps spinning (for dedicated machines).
-void prefer_sleeping_threads(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
-  setenv("OMP_WAIT_POLICY", "passive", 1);
-  execv("/proc/self/exe", argv);  // returns only on failure: then run with the default policy
-}
-
 int main(int argc, char** argv) {
   namespace cli = kinescape::cli;
-  prefer_sleeping_threads(argv);
   try {
     if (argc < 2) throw kinescape::InputError("no subcommand given (accepted: " + accepted_names() + ")");
     const std::string name = argv[1];

@@ -15,6 +15,8 @@ void add_numerics_options(po::options_description& options) {
       ("step-factor", po::value<double>()->default_value(d.step_factor), "time step / shortest collision time")
       ("cell-factor", po::value<double>()->default_value(d.cell_factor), "cell width / local mean free path")
       ("subcells", po::value<int>()->default_value(d.subcells), "sub-cells per cell for partner selection")
+      ("step-levels", po::value<int>()->default_value(d.step_levels),
+       "cell-local time steps dt * 2^k, k < N, where the collision time allows (1: one global step)")
       ("batch-time", po::value<double>()->default_value(0), "sampling batch length in R0/C0 (0: default)")
       ("min-batches", po::value<int>()->default_value(d.min_batches), "fewest sampling batches")
       ("max-batches", po::value<int>()->default_value(d.max_batches), "most sampling batches")
@@ -33,6 +35,7 @@ void read_numerics_options(const po::variables_map& vm, dsmc::RunConfig& c) {
   c.step_factor = vm["step-factor"].as<double>();
   c.cell_factor = vm["cell-factor"].as<double>();
   c.subcells = vm["subcells"].as<int>();
+  c.step_levels = vm["step-levels"].as<int>();
   c.batch_time = vm["batch-time"].as<double>();
   c.min_batches = vm["min-batches"].as<int>();
   c.max_batches = vm["max-batches"].as<int>();

@@ -21,7 +21,7 @@ Particles maxwellian_box(std::size_t n, double T, Engine& rng) {
   double mean[3] = {0, 0, 0};
   for (std::size_t i = 0; i < n; ++i) {
     p.push_back(0.5 + 0.5 * (static_cast<double>(i) + 0.5) / static_cast<double>(n), standard_normal(rng),
-                standard_normal(rng), standard_normal(rng), 0);
+                standard_normal(rng), standard_normal(rng));
     mean[0] += p.vr[i] / n;
     mean[1] += p.vt1[i] / n;
     mean[2] += p.vt2[i] / n;
@@ -117,7 +117,7 @@ TEST_CASE("collisions conserve momentum and energy and relax any start to a Maxw
     // Non-Maxwellian start: every molecule moves radially at +-1 (T_par = 2, T_perp = 0).
     const std::size_t n = 4000;
     Particles p;
-    for (std::size_t i = 0; i < n; ++i) p.push_back(0.5 + 0.5 * (i + 0.5) / n, i % 2 ? 1.0 : -1.0, 0, 0, 0);
+    for (std::size_t i = 0; i < n; ++i) p.push_back(0.5 + 0.5 * (i + 0.5) / n, i % 2 ? 1.0 : -1.0, 0, 0);
     auto sums = [&] {
       double m[4] = {0, 0, 0, 0};
       for (std::size_t i = 0; i < n; ++i) {

@@ -15,7 +15,7 @@ namespace kinescape::dsmc {
 
 namespace {
 
-constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '4'};
+constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '5'};
 
 class Writer {
  public:
@@ -109,7 +109,6 @@ void moments(IO& io, Moments& m) {
   io.vec(self.parts_.vr);                                                                            \
   io.vec(self.parts_.vt1);                                                                           \
   io.vec(self.parts_.vt2);                                                                           \
-  io.vec(self.parts_.cell);                                                                          \
   io.vec(self.key_);                                                                                 \
   io.vec(self.offsets_);                                                                             \
   io.vec(self.ntc_);                                                                                 \
@@ -117,6 +116,7 @@ void moments(IO& io, Moments& m) {
   io.engine(self.source_stream_);                                                                    \
   io.pod(self.weight_);                                                                              \
   io.pod(self.dt_);                                                                                  \
+  io.vec(self.cell_level_);                                                                          \
   io.pod(self.dt_collision_time_);                                                                   \
   io.pod(self.time_);                                                                                \
   io.pod(self.inject_carry_);                                                                        \
@@ -188,6 +188,7 @@ void Simulation::load(std::istream& in) {
   adopt_mesh(ShellMesh(std::move(edges)));
   auto& self = *this;
   KINESCAPE_CHECKPOINT_FIELDS(r, self)
+  self.apply_levels();
   self.monitor_.rescale(self.weight_ / source_rate);  // the weight may have changed since construction
 }
 

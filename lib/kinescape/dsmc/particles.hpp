@@ -3,14 +3,12 @@
 // radial v_r and two tangential components (any orthonormal pair; spherical symmetry makes the
 // tangential frame's orientation irrelevant, so collisions treat the frames of partners as aligned).
 #include <cstddef>
-#include <cstdint>
 #include <vector>
 
 namespace kinescape::dsmc {
 
 struct Particles {
   std::vector<double> r, vr, vt1, vt2;
-  std::vector<std::uint32_t> cell;  // owning cell (or the dead marker after a move)
 
   std::size_t size() const { return r.size(); }
   void resize(std::size_t n) {
@@ -18,14 +16,12 @@ struct Particles {
     vr.resize(n);
     vt1.resize(n);
     vt2.resize(n);
-    cell.resize(n);
   }
-  void push_back(double r_, double vr_, double vt1_, double vt2_, std::uint32_t cell_) {
+  void push_back(double r_, double vr_, double vt1_, double vt2_) {
     r.push_back(r_);
     vr.push_back(vr_);
     vt1.push_back(vt1_);
     vt2.push_back(vt2_);
-    cell.push_back(cell_);
   }
 };
 

@@ -26,6 +26,7 @@ void RunConfig::resolve() {
   require_between("step-factor", step_factor, 0.0, 2.0, true);
   require_between("cell-factor", cell_factor, 0.0, 2.0, true);
   require_between("subcells", subcells, 1, 64);
+  require_between("step-levels", step_levels, 1, 12);
   // A batch long enough to decorrelate escape counts: a few crossings of the inner region.
   // The escape count at R1 lags the source by a transit of the domain: batches shorter than a fraction of
   // it are correlated (measured: lag-1 autocorrelation 0.36 with 0.5 R0/C0 batches at Kn0 = 10, R1 = 12).
@@ -58,12 +59,20 @@ NLOHMANN_JSON_SERIALIZE_ENUM(CollisionModel, {{CollisionModel::hard_sphere, "hs"
                                              {CollisionModel::vss, "vss"}})
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunConfig, lambda0, kn0, r1, collisions, model, omega, alpha,
-                                   particles_per_cell, step_factor, cell_factor, subcells, batch_time,
+                                   particles_per_cell, step_factor, cell_factor, subcells, step_levels, batch_time,
                                    min_batches, max_batches, target_error, max_time, max_transient,
                                    vdf_radii, initial_state, warmup_split, seed, threads)
 
 nlohmann::json RunConfig::to_json() const { return *this; }
 
-RunConfig RunConfig::from_json(const nlohmann::json& j) { return j.get<RunConfig>(); }
+RunConfig RunConfig::from_json(const nlohmann::json& j) {
+  // Runs recorded before local time steps existed had one global step.
+  if (!j.contains("step_levels")) {
+    nlohmann::json with = j;
+    with["step_levels"] = 1;
+    return with.get<RunConfig>();
+  }
+  return j.get<RunConfig>();
+}
 
 }  // namespace kinescape::dsmc

@@ -25,6 +25,11 @@ struct RunConfig {
   double step_factor = 1.0 / 3;    // time step / shortest collision time
   double cell_factor = 1.0 / 3;    // cell width / local mean free path
   int subcells = 4;                // sub-cells per cell for choosing close partners
+  // Cell-local time steps (Kannenberg & Boyd): a cell steps with dt * 2^k, k < step_levels, as its own
+  // collision time allows, and its molecules weigh 2^k as much, so a flux carries the same number of
+  // simulated molecules on either side of a level boundary (none are created or destroyed there).
+  // 1 = one global step. Exact in steady state only, which is all that is sampled.
+  int step_levels = 1;
   double batch_time = 0;           // sampling batch length (R0/C0); 0 = default
   int min_batches = 10;
   int max_batches = 400;

@@ -24,14 +24,14 @@ void CellMoments::merge(const CellMoments& o) {
   steps += o.steps;
 }
 
-Profile make_profile(const ShellMesh& mesh, const CellMoments& m, double weight) {
+Profile make_profile(const ShellMesh& mesh, const CellMoments& m, const std::vector<double>& cell_weight) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double flux_unit = 2 * std::sqrt(constants::pi);  // 4 pi r^2 n u in Phi00 = 2 sqrt(pi) r^2 n u
   Profile p;
   for (std::uint32_t c = 0; c < mesh.cells(); ++c) {
     const double count = m.s0[c];
     const double steps = static_cast<double>(m.steps);
-    const double n = steps > 0 ? count * weight / (mesh.volume(c) * steps) : 0.0;
+    const double n = steps > 0 ? count * cell_weight[c] / (mesh.volume(c) * steps) : 0.0;
     const double rc = mesh.center(c);
     p.r.push_back(rc);
     p.dr.push_back(mesh.hi(c) - mesh.lo(c));

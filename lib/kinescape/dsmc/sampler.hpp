@@ -43,8 +43,8 @@ struct Profile {
   std::size_t size() const { return r.size(); }
 };
 
-/// Profile of moments sampled over `moments.steps` steps with `weight` real molecules (n0 R0^3)
-/// per simulated one. Cells without molecules get n = 0 and NaN for the velocity moments.
-Profile make_profile(const ShellMesh& mesh, const CellMoments& moments, double weight);
+/// Profile of moments sampled over `moments.steps` steps with `cell_weight[c]` real molecules (n0 R0^3)
+/// per simulated one in cell c. Cells without molecules get n = 0 and NaN for the velocity moments.
+Profile make_profile(const ShellMesh& mesh, const CellMoments& moments, const std::vector<double>& cell_weight);
 
 }  // namespace kinescape::dsmc

@@ -16,6 +16,19 @@ ShellMesh::ShellMesh(std::vector<double> edges) : edges_(std::move(edges)) {
   volumes_.resize(edges_.size() - 1);
   for (std::size_t i = 0; i + 1 < edges_.size(); ++i)
     volumes_[i] = 4.0 / 3.0 * constants::pi * (std::pow(edges_[i + 1], 3) - std::pow(edges_[i], 3));
+  double narrowest = INFINITY;
+  for (std::size_t i = 0; i + 1 < edges_.size(); ++i) narrowest = std::min(narrowest, edges_[i + 1] - edges_[i]);
+  // Capped at 4 Mi bins (16 MiB; molecules are visited in radial order, so the look-ups stream).
+  const double span = edges_.back() - edges_.front();
+  const auto bins = static_cast<std::size_t>(std::min(std::ceil(span / narrowest), 4194304.0));
+  bin_scale_ = static_cast<double>(bins) / span;
+  bin_cell_.resize(bins);
+  std::uint32_t c = 0;
+  for (std::size_t b = 0; b < bins; ++b) {
+    const double r = edges_.front() + static_cast<double>(b) / bin_scale_;
+    while (c + 1 < cells() && r >= edges_[c + 1]) ++c;
+    bin_cell_[b] = c;
+  }
 }
 
 std::uint32_t ShellMesh::find(double r) const {

@@ -34,15 +34,16 @@ class ShellMesh {
   double r1() const { return edges_.back(); }
   const std::vector<double>& edges() const { return edges_; }
 
-  /// Cell containing r, which must satisfy 1 <= r < r1, searched from the hint cell (< cells()):
-  /// molecules move about a cell a step, so the first, branch-free move is nearly always the last.
-  /// The bounds on r keep every comparison inside the edge array.
-  std::uint32_t locate(double r, std::uint32_t hint) const {
-    std::uint32_t c = hint;
-    c -= r < edges_[c];
+  /// Cell containing r, which must satisfy 1 <= r < r1: a look-up in uniform bins no wider than the
+  /// narrowest cell, then at most one step (more only where the bin count is capped). The hinted linear
+  /// search this replaces cost ~10 ns a molecule at Kn0 = 1e-3, where a molecule crosses a cell or two a
+  /// step and every crossing was a mispredicted branch.
+  std::uint32_t locate(double r) const {
+    const auto b = std::min(static_cast<std::size_t>((r - edges_.front()) * bin_scale_), bin_cell_.size() - 1);
+    std::uint32_t c = bin_cell_[b];
     c += r >= edges_[c + 1];
-    while (r < edges_[c]) --c;
     while (r >= edges_[c + 1]) ++c;
+    while (r < edges_[c]) --c;  // rounding at a bin's lower edge
     return c;
   }
   /// Cell containing r by bisection (no hint).
@@ -51,6 +52,8 @@ class ShellMesh {
  private:
   std::vector<double> edges_;
   std::vector<double> volumes_;
+  double bin_scale_ = 0;                 // bins per unit radius
+  std::vector<std::uint32_t> bin_cell_;  // per bin: the cell holding its lower edge
 };
 
 }  // namespace kinescape::dsmc

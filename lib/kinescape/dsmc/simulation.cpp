@@ -6,8 +6,6 @@
 #include "kinescape/dsmc/source.hpp"
 #include "kinescape/error.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -82,6 +80,7 @@ Simulation::Simulation(RunConfig config)
       }()),
       collide_(1 / (std::sqrt(2.0) * config_.kn0), config_.omega, config_.alpha) {
   mover_.gm = config_.lambda0 / 2;
+  team_ = std::make_unique<ThreadTeam>(config_.threads);
   for (int t = 0; t < config_.threads; ++t) streams_.push_back(make_stream(config_.seed, static_cast<std::uint64_t>(t) + 1));
   source_stream_ = make_stream(config_.seed, 0);
   build_initial_mesh();
@@ -105,7 +104,7 @@ void Simulation::fill_barometric() {
     const double rc = mesh_.center(c);
     const double n = analytic::barometric_density(config_.lambda0, rc);
     if (config_.kn0 / n > rc * rc / config_.lambda0 || config_.lambda0 / rc < 3) break;
-    const double expected = n * mesh_.volume(c) / weight_ + carry;
+    const double expected = n * mesh_.volume(c) / cell_weight_[c] + carry;
     const auto count = static_cast<std::uint32_t>(expected);
     carry = expected - count;
     const double lo3 = std::pow(mesh_.lo(c), 3), hi3 = std::pow(mesh_.hi(c), 3);
@@ -113,7 +112,7 @@ void Simulation::fill_barometric() {
       const double r = std::min(std::cbrt(lo3 + uniform_open(source_stream_) * (hi3 - lo3)), std::nextafter(mesh_.hi(c), 0.0));
       const double vr = s * standard_normal(source_stream_), v1 = s * standard_normal(source_stream_),
                    v2 = s * standard_normal(source_stream_);
-      parts_.push_back(std::max(r, mesh_.lo(c)), vr, v1, v2, c);
+      parts_.push_back(std::max(r, mesh_.lo(c)), vr, v1, v2);
       key_.push_back(sort_key(c, parts_.r.back()));
     }
   }
@@ -138,8 +137,7 @@ void Simulation::adopt_mesh(ShellMesh mesh) {
   ntc_.assign(cells, NtcState{collide_.sigma_g(4.0)});
   key_.resize(parts_.size());
   for (std::size_t i = 0; i < parts_.size(); ++i) {
-    parts_.cell[i] = mesh_.find(parts_.r[i]);
-    key_[i] = sort_key(parts_.cell[i], parts_.r[i]);
+    key_[i] = sort_key(mesh_.find(parts_.r[i]), parts_.r[i]);
   }
   window_.reset(cells);
   last_window_.reset(cells);
@@ -159,40 +157,87 @@ void Simulation::adopt_mesh(ShellMesh mesh) {
 }
 
 void Simulation::choose_time_step(const Profile* sampled) {
-  // Shortest collision time l / cbar where the gas is collisional (n0-scaled density estimate or samples).
-  double tau = INFINITY;
-  if (sampled == nullptr) {
-    tau = config_.kn0 / cbar(1.0);
-  } else {
-    for (std::size_t c = 0; c < sampled->size(); ++c) {
-      if (sampled->molecules[c] < 2 || !(sampled->T[c] > 0)) continue;
-      tau = std::min(tau, config_.kn0 / (sampled->n[c] * cbar(sampled->T[c])));
+  // Collision time l / cbar of each cell: from the sampled profile (its cell centres, before the
+  // re-adaptation: the nearest sampled cell on either side, the shorter time) or the estimated density.
+  // The density (the lower neighbour's, for the molecule count below) likewise.
+  const std::uint32_t cells = mesh_.cells();
+  std::vector<double> tau(cells, INFINITY), density(cells, 0);
+  std::vector<double> r_sampled, tau_sampled;
+  if (sampled != nullptr)
+    for (std::size_t k = 0; k < sampled->size(); ++k) {
+      r_sampled.push_back(sampled->r[k]);
+      const bool gas = sampled->molecules[k] >= 2 && sampled->T[k] > 0;
+      tau_sampled.push_back(gas ? config_.kn0 / (sampled->n[k] * cbar(sampled->T[k])) : INFINITY);
     }
-    if (!std::isfinite(tau)) tau = config_.kn0 / cbar(1.0);
+  for (std::uint32_t c = 0; c < cells && config_.collisions; ++c) {
+    if (sampled == nullptr) {
+      density[c] = estimated_density(config_.lambda0, mesh_.center(c));
+      tau[c] = config_.kn0 / (density[c] * cbar(1.0));
+      continue;
+    }
+    const auto hi = static_cast<std::size_t>(std::upper_bound(r_sampled.begin(), r_sampled.end(), mesh_.center(c)) -
+                                             r_sampled.begin());
+    const std::size_t lo = hi > 0 ? hi - 1 : 0, up = std::min(hi, r_sampled.size() - 1);
+    tau[c] = std::min(tau_sampled[lo], tau_sampled[up]);
+    density[c] = std::min(sampled->n[lo], sampled->n[up]);
   }
-  if (config_.collisions) {
-    // In rarefied gas (Kn0 >~ 0.3) the collision time exceeds the time a thermal molecule takes to cross
-    // the first cell; the step then follows the cell, as in free molecular flow (a coarser step would let
-    // the first cell's gas be sampled only at the steps' instants and blur the source layer).
-    dt_collision_time_ = tau;
-    dt_ = std::min(config_.step_factor * tau, mesh_.hi(0) - mesh_.lo(0));
-  } else {
-    // Collisionless: orbits are exact at any step (the mover sub-steps); the step only sets how
-    // finely the first cell is sampled: a thermal molecule crosses it in about 1/step_factor steps.
-    dt_collision_time_ = INFINITY;
-    dt_ = config_.step_factor * (mesh_.hi(0) - mesh_.lo(0));
+  // Each cell's own limit. In rarefied gas (Kn0 >~ 0.3) the collision time exceeds the time a thermal
+  // molecule takes to cross the first cell; the step then follows the cell, as in free molecular flow (a
+  // coarser step would let the first cell's gas be sampled only at the steps' instants and blur the source
+  // layer). Collisionless: orbits are exact at any step (the mover sub-steps); the step only sets how
+  // finely a cell is sampled: a thermal molecule crosses it in about 1/step_factor steps.
+  std::vector<double> allowed(cells);
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    const double width = mesh_.hi(c) - mesh_.lo(c);
+    allowed[c] = config_.collisions ? std::min(config_.step_factor * tau[c], width) : config_.step_factor * width;
   }
+  // A heavier level holds fewer molecules (in a collisional gas about n / n0 times particles_per_cell):
+  // where the gas is collisional (l < r) a cell keeps at least particles_per_cell / 3 of the final weight,
+  // so collision partners stay plentiful; the exosphere's cells are free.
+  const double final_weight = weight_ / warmup_split_;
+  std::vector<int> count_limit(cells, config_.step_levels - 1);
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    if (!(density[c] > 0) || config_.kn0 / density[c] >= mesh_.center(c)) continue;
+    const double ratio = density[c] * mesh_.volume(c) / final_weight / (config_.particles_per_cell / 3);
+    count_limit[c] = ratio >= 1 ? static_cast<int>(std::floor(std::log2(ratio))) : 0;
+  }
+  dt_collision_time_ = *std::min_element(tau.begin(), tau.end());
+  if (!std::isfinite(dt_collision_time_) && config_.collisions) dt_collision_time_ = config_.kn0 / cbar(1.0);
+  // The global step: the shortest collision time anywhere, capped by the first cell's crossing.
+  dt_ = config_.collisions ? std::min(config_.step_factor * dt_collision_time_, allowed[0]) : allowed[0];
+  // Levels: the largest 2^k a cell allows, made non-decreasing outward (a cell never steps longer than
+  // any cell above it allows), so each level is one contiguous range of cells.
+  cell_level_.assign(cells, 0);
+  int above = config_.step_levels - 1;
+  for (std::uint32_t c = cells; c-- > 0;) {
+    const int own = allowed[c] > dt_ ? static_cast<int>(std::floor(std::log2(allowed[c] / dt_))) : 0;
+    above = std::min({above, own, count_limit[c]});
+    cell_level_[c] = static_cast<std::uint8_t>(above);
+  }
+  apply_levels();
+}
+
+void Simulation::apply_levels() {
+  const std::uint32_t cells = mesh_.cells();
+  cell_weight_.resize(cells);
+  for (std::uint32_t c = 0; c < cells; ++c) cell_weight_[c] = weight_ * static_cast<double>(1u << cell_level_[c]);
+  level_begin_cell_.assign(static_cast<std::size_t>(config_.step_levels) + 1, cells);
+  for (std::uint32_t c = cells; c-- > 0;)
+    for (int k = 0; k <= cell_level_[c]; ++k) level_begin_cell_[static_cast<std::size_t>(k)] = c;
 }
 
 void Simulation::inject() {
+  // The flux weight weight / dt is the same at every level, so the count per step is; the emission instant
+  // falls within the step of the source cell.
   const double expected = source_rate * dt_ / weight_ + inject_carry_;
+  const double dt_source = cell_dt(0);
   const auto count = static_cast<std::size_t>(expected);
   inject_carry_ = expected - static_cast<double>(count);
   for (std::size_t k = 0; k < count; ++k) {
     auto v = emit_velocity(source_stream_);
     // Emitted at a uniformly random instant of the step, so no artificial layer forms at R0.
     double r = 1.0, vr = v.vr;
-    const double scale = mover_.advance(r, vr, v.vt1 * v.vt1 + v.vt2 * v.vt2, uniform_open(source_stream_) * dt_);
+    const double scale = mover_.advance(r, vr, v.vt1 * v.vt1 + v.vt2 * v.vt2, uniform_open(source_stream_) * dt_source);
     double vt = std::sqrt(v.vt1 * v.vt1 + v.vt2 * v.vt2) * scale;
     const Fate fate = apply_boundaries(r, vr, vt, mesh_.r1(), mover_.gm);
     emitted_ += 1;
@@ -211,8 +256,8 @@ void Simulation::inject() {
     // A reflection at R1 rescales v_t once more (to the mirrored radius).
     const double vt_emitted = std::sqrt(v.vt1 * v.vt1 + v.vt2 * v.vt2);
     const double f = vt_emitted > 0 ? vt / vt_emitted : 0.0;
-    const std::uint32_t c = mesh_.locate(r, 0);
-    parts_.push_back(r, vr, v.vt1 * f, v.vt2 * f, c);
+    const std::uint32_t c = mesh_.locate(r);
+    parts_.push_back(r, vr, v.vt1 * f, v.vt2 * f);
     key_.push_back(sort_key(c, r));
   }
 }
@@ -222,23 +267,29 @@ void Simulation::move() {
   const std::size_t n = parts_.size();
   std::vector<double> esc(T, 0), esc_energy(T, 0), abs(T, 0);
   const double r1 = mesh_.r1();
-#pragma omp parallel for schedule(static, 1) num_threads(T)
-  for (int t = 0; t < T; ++t) {
+  const auto S = static_cast<std::uint32_t>(config_.subcells);
+team_->run([&](int t) {
     const auto [begin, end] = chunk(n, T, t);
-    for (std::size_t i = begin; i < end; ++i) {
+    double my_esc = 0, my_esc_energy = 0, my_abs = 0;  // per thread, written back once (no false sharing)
+    for (std::size_t level = 0; level + 1 < level_begin_cell_.size(); ++level) {
+    // The molecules are sorted by cell (the last sort), so a level is one index range.
+    const std::size_t level_lo = std::max<std::size_t>(begin, offsets_[level_begin_cell_[level] * S]);
+    const std::size_t level_hi = std::min<std::size_t>(end, offsets_[level_begin_cell_[level + 1] * S]);
+    const double dt = dt_ * static_cast<double>(1u << level);
+    for (std::size_t i = level_lo; i < level_hi; ++i) {
       double r = parts_.r[i], vr = parts_.vr[i];
       const double vt2 = parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i];
-      double scale = mover_.advance(r, vr, vt2, dt_);
+      double scale = mover_.advance(r, vr, vt2, dt);
       if (!(r >= 1 && r < r1)) {  // left the domain through a boundary (the rare case)
         double vt = std::sqrt(vt2) * scale;
         const double vt_moved = vt;
         const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
         if (fate != Fate::stays) {
           if (fate == Fate::escaped) {
-            esc[t] += 1;
-            esc_energy[t] += vr * vr + vt * vt - 2 * mover_.gm / r;
+            my_esc += 1;
+            my_esc_energy += vr * vr + vt * vt - 2 * mover_.gm / r;
           } else {
-            abs[t] += 1;
+            my_abs += 1;
           }
           key_[i] = dead;
           continue;
@@ -249,11 +300,13 @@ void Simulation::move() {
       parts_.vr[i] = vr;
       parts_.vt1[i] *= scale;
       parts_.vt2[i] *= scale;
-      const std::uint32_t c = mesh_.locate(r, parts_.cell[i]);
-      parts_.cell[i] = c;
-      key_[i] = sort_key(c, r);
+      key_[i] = sort_key(mesh_.locate(r), r);
     }
-  }
+    }
+    esc[t] = my_esc;
+    esc_energy[t] = my_esc_energy;
+    abs[t] = my_abs;
+  });
   for (int t = 0; t < T; ++t) {
     escaped_ += esc[t];
     window_escaped_ += esc[t];
@@ -272,13 +325,12 @@ void Simulation::sort() {
   const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
   const std::size_t n = parts_.size();
   hist_.resize(T);
-#pragma omp parallel for schedule(static, 1) num_threads(T)
-  for (int t = 0; t < T; ++t) {
+team_->run([&](int t) {
     const auto [begin, end] = chunk(n, T, t);
     auto& h = hist_[t];
     h.assign(keys + 1, 0);
     for (std::size_t i = begin; i < end; ++i) ++h[std::min(key_[i], keys)];
-  }
+  });
   // Exclusive prefix over (key, chunk) so each chunk scatters into its own slots: deterministic.
   std::uint32_t running = 0;
   offsets_.assign(keys + 1, 0);
@@ -292,8 +344,7 @@ void Simulation::sort() {
   }
   const std::size_t live = offsets_[keys];
   scratch_.resize(live);
-#pragma omp parallel for schedule(static, 1) num_threads(T)
-  for (int t = 0; t < T; ++t) {
+team_->run([&](int t) {
     const auto [begin, end] = chunk(n, T, t);
     auto& h = hist_[t];
     for (std::size_t i = begin; i < end; ++i) {
@@ -304,9 +355,8 @@ void Simulation::sort() {
       scratch_.vr[j] = parts_.vr[i];
       scratch_.vt1[j] = parts_.vt1[i];
       scratch_.vt2[j] = parts_.vt2[i];
-      scratch_.cell[j] = parts_.cell[i];
     }
-  }
+  });
   std::swap(parts_, scratch_);
   key_.resize(live);
 }
@@ -329,23 +379,23 @@ void Simulation::collide_and_sample() {
     }
   }
   std::vector<double> coll(T, 0);
-  const double dt_w = dt_ * weight_;
-#pragma omp parallel for schedule(static, 1) num_threads(T)
-  for (int t = 0; t < T; ++t) {
+team_->run([&](int t) {
     Engine& rng = streams_[t];
+    double my_coll = 0;
     for (std::uint32_t c = first_cell[t]; c < first_cell[t + 1]; ++c) {
       const std::uint32_t begin = cell_begin(c), end = offsets_[(c + 1) * S];
       if (config_.collisions) {
         const CollisionCell cell{begin, end, &offsets_[c * S], S, mesh_.lo(c), mesh_.hi(c), mesh_.volume(c)};
         const bool sampling = phase_ == Phase::sampling;
         const auto n = static_cast<double>(
-            collide_cell(collide_, parts_, cell, dt_w, ntc_[c], rng, sampling ? &sep_sum_[c] : nullptr));
-        coll[t] += n;
+            collide_cell(collide_, parts_, cell, cell_dt(c) * cell_weight_[c], ntc_[c], rng, sampling ? &sep_sum_[c] : nullptr));
+        my_coll += n;
         if (sampling) sep_count_[c] += n;
       }
       window_.add_cell(c, parts_, begin, end);
     }
-  }
+    coll[t] = my_coll;
+  });
   for (int t = 0; t < T; ++t) collisions_ += coll[t];
   window_.steps += 1;
   if (phase_ == Phase::sampling) {
@@ -382,7 +432,7 @@ void Simulation::finish_batch() {
   phi_batches_.values.push_back(window_escaped_ * phi_unit);
   energy_batches_.values.push_back(window_energy_ * phi_unit);
   batch_end_times_.push_back(time_);
-  const Profile batch = make_profile(mesh_, window_, weight_);
+  const Profile batch = make_profile(mesh_, window_, cell_weight_);
   for (std::size_t c = 0; c < batch.size(); ++c) {
     n_batch_sum_[c] += batch.n[c];
     n_batch_sq_[c] += batch.n[c] * batch.n[c];
@@ -489,10 +539,10 @@ void Simulation::split_warmup() {
     std::copy_n(parts_.vr.begin(), n, parts_.vr.begin() + static_cast<std::ptrdiff_t>(copy * n));
     std::copy_n(parts_.vt1.begin(), n, parts_.vt1.begin() + static_cast<std::ptrdiff_t>(copy * n));
     std::copy_n(parts_.vt2.begin(), n, parts_.vt2.begin() + static_cast<std::ptrdiff_t>(copy * n));
-    std::copy_n(parts_.cell.begin(), n, parts_.cell.begin() + static_cast<std::ptrdiff_t>(copy * n));
     std::copy_n(key_.begin(), n, key_.begin() + static_cast<std::ptrdiff_t>(copy * n));
   }
   weight_ /= static_cast<double>(warmup_split_);
+  apply_levels();
   inject_carry_ *= static_cast<double>(warmup_split_);
   warmup_time_ = time_;
   warmup_split_ = 1;
@@ -505,7 +555,7 @@ bool Simulation::advance_transient() {
   step();
   const double sub_time = config_.batch_time / static_cast<double>(subwindows_per_window);
   if (window_time_ < sub_time) return false;
-  const Profile sub = make_profile(mesh_, window_, weight_);
+  const Profile sub = make_profile(mesh_, window_, cell_weight_);
   monitor_.add({window_time_, window_escaped_, group_fluxes(sub, config_.r1, flux_groups),
                 group_contents(parts_.r, config_.r1, flux_groups),
                 group_knudsen(sub, mesh_, config_.r1, config_.collisions ? config_.kn0 : INFINITY, flux_groups)});
@@ -525,7 +575,7 @@ bool Simulation::advance_transient() {
       return true;
     }
     // One re-adaptation of the mesh (and step) to the sampled density, then prove steadiness again.
-    const Profile sampled = make_profile(mesh_, last_window_, weight_);
+    const Profile sampled = make_profile(mesh_, last_window_, cell_weight_);
     MeshRules rules;
     rules.lambda0 = config_.lambda0;
     rules.kn0 = config_.kn0;
@@ -616,7 +666,7 @@ RunSummary Simulation::summary() {
   s.flux_max_deviation = verdict_.max_flux_deviation;
   s.time_sampling = time_ - transient_time_;
   const std::uint32_t cells = mesh_.cells();
-  profile_ = make_profile(mesh_, sampling_, weight_);
+  profile_ = make_profile(mesh_, sampling_, cell_weight_);
   const double nb = static_cast<double>(phi_batches_.values.size());
   flux_err_.assign(cells, 0);
   n_err_.assign(cells, 0);
@@ -640,6 +690,9 @@ RunSummary Simulation::summary() {
   s.particle_steps = particle_steps_;
   s.collisions = collisions_;
   s.dt = dt_;
+  const int top = cell_level_.empty() ? 0 : *std::max_element(cell_level_.begin(), cell_level_.end());
+  s.dt_max = dt_ * static_cast<double>(1u << top);
+  s.step_levels_used = top + 1;
   s.dt_collision_time = dt_collision_time_;
   s.weight = weight_;
   s.cells = cells;

@@ -11,10 +11,12 @@
 #include "kinescape/dsmc/sampler.hpp"
 #include "kinescape/dsmc/shell_mesh.hpp"
 #include "kinescape/dsmc/steady_state.hpp"
+#include "kinescape/dsmc/thread_team.hpp"
 
 #include <algorithm>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,8 @@ struct RunSummary {
   double time_transient = 0, time_sampling = 0;  // R0/C0
   double time_warmup = 0;                         // R0/C0 of the transient spent at coarse weight
   double dt = 0, dt_collision_time = 0;          // step and the shortest sampled collision time
+  double dt_max = 0;                              // longest cell-local step (dt * 2^level)
+  int step_levels_used = 1;                       // distinct cell-local step levels in the final mesh
   double weight = 0;                              // real molecules (n0 R0^3) per simulated one
   std::size_t cells = 0, molecules_final = 0;
   double max_separation_over_mfp = 0;             // mean collision partner separation / local l (max over cells)
@@ -107,7 +111,11 @@ class Simulation {
   void build_initial_mesh();
   void fill_barometric();
   void adopt_mesh(ShellMesh mesh);
+  /// The global step dt_ (the shortest any cell allows) and each cell's step level, from the sampled
+  /// profile on the mesh before the re-adaptation (its own cell centres), or the estimated density.
   void choose_time_step(const Profile* sampled);
+  void apply_levels();  // cell_weight_ and level_begin_cell_ from cell_level_ and weight_
+  double cell_dt(std::uint32_t c) const { return dt_ * static_cast<double>(1u << cell_level_[c]); }
   void inject();
   void move();
   void sort();
@@ -138,9 +146,15 @@ class Simulation {
   std::vector<double> sub_scale_;       // per cell: subcells / width
   std::vector<std::vector<std::uint32_t>> hist_;  // per chunk: key counts (sort scratch)
   std::vector<NtcState> ntc_;
+  std::unique_ptr<ThreadTeam> team_;    // config_.threads threads for the parallel phases of a step
   std::vector<Engine> streams_;         // one per thread
   Engine source_stream_;
   double weight_ = 0, dt_ = 0, dt_collision_time_ = 0, time_ = 0, inject_carry_ = 0;
+  // Cell-local steps: cell c steps dt_ * 2^cell_level_[c] with molecules of weight cell_weight_[c] =
+  // weight_ * 2^level; levels never decrease outward, so level k holds cells [level_begin_cell_[k], [k + 1]).
+  std::vector<std::uint8_t> cell_level_;
+  std::vector<double> cell_weight_;
+  std::vector<std::uint32_t> level_begin_cell_;
   Phase phase_ = Phase::transient;
   // tallies (simulated molecules)
   double emitted_ = 0, escaped_ = 0, absorbed_ = 0, escaped_energy_ = 0, collisions_ = 0, particle_steps_ = 0;

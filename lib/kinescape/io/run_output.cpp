@@ -102,6 +102,8 @@ nlohmann::ordered_json run_record(const dsmc::Simulation& sim, const dsmc::RunSu
   j["dt"] = s.dt;
   j["dt_over_collision_time"] = std::isfinite(s.dt_collision_time) ? s.dt / s.dt_collision_time : 0.0;
   j["weight"] = s.weight;
+  j["dt_max"] = s.dt_max;
+  j["step_levels_used"] = s.step_levels_used;
   j["cells"] = s.cells;
   j["molecules_final"] = s.molecules_final;
   j["max_separation_over_mfp"] = s.max_separation_over_mfp;
