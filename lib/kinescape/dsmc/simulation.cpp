@@ -268,40 +268,40 @@ void Simulation::move() {
   std::vector<double> esc(T, 0), esc_energy(T, 0), abs(T, 0);
   const double r1 = mesh_.r1();
   const auto S = static_cast<std::uint32_t>(config_.subcells);
-team_->run([&](int t) {
+  team_->run([&](int t) {
     const auto [begin, end] = chunk(n, T, t);
     double my_esc = 0, my_esc_energy = 0, my_abs = 0;  // per thread, written back once (no false sharing)
     for (std::size_t level = 0; level + 1 < level_begin_cell_.size(); ++level) {
-    // The molecules are sorted by cell (the last sort), so a level is one index range.
-    const std::size_t level_lo = std::max<std::size_t>(begin, offsets_[level_begin_cell_[level] * S]);
-    const std::size_t level_hi = std::min<std::size_t>(end, offsets_[level_begin_cell_[level + 1] * S]);
-    const double dt = dt_ * static_cast<double>(1u << level);
-    for (std::size_t i = level_lo; i < level_hi; ++i) {
-      double r = parts_.r[i], vr = parts_.vr[i];
-      const double vt2 = parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i];
-      double scale = mover_.advance(r, vr, vt2, dt);
-      if (!(r >= 1 && r < r1)) {  // left the domain through a boundary (the rare case)
-        double vt = std::sqrt(vt2) * scale;
-        const double vt_moved = vt;
-        const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
-        if (fate != Fate::stays) {
-          if (fate == Fate::escaped) {
-            my_esc += 1;
-            my_esc_energy += vr * vr + vt * vt - 2 * mover_.gm / r;
-          } else {
-            my_abs += 1;
+      // The molecules are sorted by cell (the last sort), so a level is one index range.
+      const std::size_t level_lo = std::max<std::size_t>(begin, offsets_[level_begin_cell_[level] * S]);
+      const std::size_t level_hi = std::min<std::size_t>(end, offsets_[level_begin_cell_[level + 1] * S]);
+      const double dt = dt_ * static_cast<double>(1u << level);
+      for (std::size_t i = level_lo; i < level_hi; ++i) {
+        double r = parts_.r[i], vr = parts_.vr[i];
+        const double vt2 = parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i];
+        double scale = mover_.advance(r, vr, vt2, dt);
+        if (!(r >= 1 && r < r1)) {  // left the domain through a boundary (the rare case)
+          double vt = std::sqrt(vt2) * scale;
+          const double vt_moved = vt;
+          const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
+          if (fate != Fate::stays) {
+            if (fate == Fate::escaped) {
+              my_esc += 1;
+              my_esc_energy += vr * vr + vt * vt - 2 * mover_.gm / r;
+            } else {
+              my_abs += 1;
+            }
+            key_[i] = dead;
+            continue;
           }
-          key_[i] = dead;
-          continue;
+          if (vt_moved > 0) scale *= vt / vt_moved;  // reflected at R1: v_t follows the mirrored radius
         }
-        if (vt_moved > 0) scale *= vt / vt_moved;  // reflected at R1: v_t follows the mirrored radius
+        parts_.r[i] = r;
+        parts_.vr[i] = vr;
+        parts_.vt1[i] *= scale;
+        parts_.vt2[i] *= scale;
+        key_[i] = sort_key(mesh_.locate(r), r);
       }
-      parts_.r[i] = r;
-      parts_.vr[i] = vr;
-      parts_.vt1[i] *= scale;
-      parts_.vt2[i] *= scale;
-      key_[i] = sort_key(mesh_.locate(r), r);
-    }
     }
     esc[t] = my_esc;
     esc_energy[t] = my_esc_energy;
@@ -325,7 +325,7 @@ void Simulation::sort() {
   const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
   const std::size_t n = parts_.size();
   hist_.resize(T);
-team_->run([&](int t) {
+  team_->run([&](int t) {
     const auto [begin, end] = chunk(n, T, t);
     auto& h = hist_[t];
     h.assign(keys + 1, 0);
@@ -344,7 +344,7 @@ team_->run([&](int t) {
   }
   const std::size_t live = offsets_[keys];
   scratch_.resize(live);
-team_->run([&](int t) {
+  team_->run([&](int t) {
     const auto [begin, end] = chunk(n, T, t);
     auto& h = hist_[t];
     for (std::size_t i = begin; i < end; ++i) {
@@ -379,7 +379,7 @@ void Simulation::collide_and_sample() {
     }
   }
   std::vector<double> coll(T, 0);
-team_->run([&](int t) {
+  team_->run([&](int t) {
     Engine& rng = streams_[t];
     double my_coll = 0;
     for (std::uint32_t c = first_cell[t]; c < first_cell[t + 1]; ++c) {
@@ -387,8 +387,8 @@ team_->run([&](int t) {
       if (config_.collisions) {
         const CollisionCell cell{begin, end, &offsets_[c * S], S, mesh_.lo(c), mesh_.hi(c), mesh_.volume(c)};
         const bool sampling = phase_ == Phase::sampling;
-        const auto n = static_cast<double>(
-            collide_cell(collide_, parts_, cell, cell_dt(c) * cell_weight_[c], ntc_[c], rng, sampling ? &sep_sum_[c] : nullptr));
+        const auto n = static_cast<double>(collide_cell(collide_, parts_, cell, cell_dt(c) * cell_weight_[c], ntc_[c],
+                                                        rng, sampling ? &sep_sum_[c] : nullptr));
         my_coll += n;
         if (sampling) sep_count_[c] += n;
       }
