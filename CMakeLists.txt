@@ -10,6 +10,8 @@ endif()
 
 option(KINESCAPE_BUILD_TESTS "Build the doctest suites" ON)
 option(KINESCAPE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+set(KINESCAPE_MPI AUTO CACHE STRING "MPI for kinescape sweep: AUTO (when found), ON or OFF")
+set_property(CACHE KINESCAPE_MPI PROPERTY STRINGS AUTO ON OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

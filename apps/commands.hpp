@@ -9,4 +9,5 @@ int run_profile(int, char**);
 int run_check(int, char**);
 int run_body(int, char**);
 int run_table(int, char**);
+int run_sweep(int, char**);
 }  // namespace kinescape::cli

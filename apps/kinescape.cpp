@@ -29,6 +29,8 @@ constexpr Subcommand subcommands[] = {
     {"body", "escape rate of a catalogued or described body, from the escape table or a fresh run",
      kinescape::cli::run_body},
     {"table", "escape-rate table on a (lambda0, Kn0) grid: build, add runs, show", kinescape::cli::run_table},
+    {"sweep", "a profile's cases and replicas, serially or over MPI ranks, merged with combined errors",
+     kinescape::cli::run_sweep},
 };
 
 void print_usage(std::ostream& os) {

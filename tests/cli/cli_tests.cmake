@@ -21,3 +21,9 @@ add_test(NAME cli/resume_is_byte_identical
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/resume_identical.sh $<TARGET_FILE:kinescape_cli>
                  ${CMAKE_CURRENT_BINARY_DIR}/resume_identical)
 set_tests_properties(cli/resume_is_byte_identical PROPERTIES LABELS validation)
+
+# kinescape sweep: the replica merge, reuse, and (with MPI) 2 ranks = serial, byte for byte.
+add_test(NAME cli/sweep_merges_replicas
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/sweep_merge.sh $<TARGET_FILE:kinescape_cli>
+                 ${CMAKE_CURRENT_LIST_DIR}/data/sweep_profile.ini ${CMAKE_CURRENT_BINARY_DIR}/sweep_merge)
+set_tests_properties(cli/sweep_merges_replicas PROPERTIES LABELS validation)

@@ -40,6 +40,9 @@ void RunConfig::resolve() {
   // subsonic and fills the domain at the escape rate.
   if (max_transient == 0) max_transient = 20 + (slow_to_settle() ? 200 : 6) * (r1 - 1);
   require_positive("max-transient", max_transient);
+  // The front of the expanding gas must at least have crossed the domain once.
+  if (min_transient == 0) min_transient = 2 + (r1 - 1);
+  require_between("min-transient", min_transient, 0.0, max_transient, true);
   for (double r : vdf_radii) require_between("vdf-radius", r, 1.0, r1, false, true);
   require_between("threads", threads, 1, 256);
   // No coarse warm-up for lambda0 >= 8: what settles slowly there is the exosphere, where the copies of a
@@ -60,19 +63,18 @@ NLOHMANN_JSON_SERIALIZE_ENUM(CollisionModel, {{CollisionModel::hard_sphere, "hs"
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunConfig, lambda0, kn0, r1, collisions, model, omega, alpha,
                                    particles_per_cell, step_factor, cell_factor, subcells, step_levels, batch_time,
-                                   min_batches, max_batches, target_error, max_time, max_transient,
+                                   min_batches, max_batches, target_error, max_time, min_transient, max_transient,
                                    vdf_radii, initial_state, warmup_split, seed, threads)
 
 nlohmann::json RunConfig::to_json() const { return *this; }
 
 RunConfig RunConfig::from_json(const nlohmann::json& j) {
-  // Runs recorded before local time steps existed had one global step.
-  if (!j.contains("step_levels")) {
-    nlohmann::json with = j;
-    with["step_levels"] = 1;
-    return with.get<RunConfig>();
-  }
-  return j.get<RunConfig>();
+  // Fields added since the first run.json files, at the values those runs had: one global step, and the
+  // default minimum transient.
+  nlohmann::json with = j;
+  if (!with.contains("step_levels")) with["step_levels"] = 1;
+  if (!with.contains("min_transient")) with["min_transient"] = 0.0;
+  return with.get<RunConfig>();
 }
 
 }  // namespace kinescape::dsmc

@@ -36,6 +36,7 @@ struct RunConfig {
   double target_error = 0.01;      // stop sampling when sigma(Phi)/Phi <= this
   double max_time = 0;             // wall-clock seconds; 0 = unlimited
   double max_transient = 0;        // simulated time allowed to reach steady state; 0 = default
+  double min_transient = 0;        // simulated time before steadiness may be declared; 0 = default (2 + R1 - 1)
   std::vector<double> vdf_radii;   // v_par histograms at these radii
   // Start: "empty" (evaporation into vacuum, the paper's start), "barometric" (isothermal hydrostatic gas
   // at T0 below the barometric exobase: bound atmospheres settle far sooner), or "auto" (barometric for
@@ -56,7 +57,7 @@ struct RunConfig {
   /// (lambda0 = 10, Kn0 = 3e-3: Phi rising for ~300 R0/C0). Either way the transient lasts hundreds of R0/C0.
   bool slow_to_settle() const;
 
-  /// Fills the derived defaults (r1, batch_time, max_transient) and validates every field
+  /// Fills the derived defaults (r1, batch_time, min_transient, max_transient) and validates every field
   /// (InputError naming the value and the accepted range).
   void resolve();
 

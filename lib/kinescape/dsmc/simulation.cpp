@@ -563,9 +563,7 @@ bool Simulation::advance_transient() {
   reset_window();
   if (!monitor_.window_complete()) return true;
   verdict_ = monitor_.verdict();
-  // The front of the expanding gas must at least have crossed the domain once.
-  const double min_transient = 2 + (config_.r1 - 1);
-  if (time_ >= min_transient && verdict_.steady) {
+  if (time_ >= config_.min_transient && verdict_.steady) {
     if (remeshed_ && warmup_split_ > 1) {
       split_warmup();
       return true;

@@ -1,7 +1,9 @@
 #include "kinescape/io/claims.hpp"
 
 #include "kinescape/error.hpp"
+#include "kinescape/io/ini.hpp"
 #include "kinescape/io/quantities.hpp"
+#include "kinescape/io/replicas.hpp"
 #include "kinescape/io/text.hpp"
 
 #include <nlohmann/json.hpp>
@@ -92,60 +94,6 @@ bool Expectation::holds(double value, double err, double sigmas) const {
 
 namespace {
 
-struct Entry {
-  std::string value;
-  std::size_t line;
-};
-
-struct Section {
-  std::string id;
-  std::size_t line;
-  std::map<std::string, Entry> entries;
-};
-
-std::vector<Section> parse_ini(std::istream& in, const std::string& source) {
-  std::vector<Section> sections;
-  Entry* open = nullptr;  // the value an indented line continues
-  std::size_t number = 0;
-  for (std::string raw; std::getline(in, raw);) {
-    ++number;
-    const std::string where = source + ":" + std::to_string(number);
-    const std::string_view line = trim(raw);
-    if (line.empty()) {
-      open = nullptr;
-      continue;
-    }
-    if (line.front() == '#' || line.front() == ';') continue;
-    if (open && (raw.front() == ' ' || raw.front() == '\t')) {
-      open->value += " " + std::string(line);
-      continue;
-    }
-    open = nullptr;
-    if (line.front() == '[') {
-      if (line.back() != ']') throw InputError(where + ": section header '" + std::string(line) + "' lacks ']'");
-      const std::string id(trim(line.substr(1, line.size() - 2)));
-      if (id.empty() || id.find_first_of(" \t") != std::string::npos)
-        throw InputError(where + ": claim id '" + id + "' must be one word");
-      for (const auto& s : sections)
-        if (s.id == id)
-          throw InputError(where + ": claim " + id + " is declared twice (first at line " + std::to_string(s.line) +
-                           ")");
-      sections.push_back({id, number, {}});
-      continue;
-    }
-    const auto eq = line.find('=');
-    if (eq == std::string_view::npos)
-      throw InputError(where + ": invalid line '" + std::string(line) + "' (accepted: key = value)");
-    if (sections.empty()) throw InputError(where + ": '" + std::string(line) + "' comes before any [claim] section");
-    const std::string key(trim(line.substr(0, eq)));
-    auto& entries = sections.back().entries;
-    if (entries.count(key))
-      throw InputError(where + ": key '" + key + "' repeated in [" + sections.back().id + "]");
-    open = &entries.emplace(key, Entry{std::string(trim(line.substr(eq + 1))), number}).first->second;
-  }
-  return sections;
-}
-
 const QuantityInfo* find_quantity(std::string_view name) {
   for (const auto& q : quantities())
     if (q.name == name) return &q;
@@ -162,12 +110,14 @@ bool is_profile(std::string_view p) {
   return std::find(fidelity_profiles.begin(), fidelity_profiles.end(), p) != fidelity_profiles.end();
 }
 
-Claim to_claim(const Section& s, const std::string& source) {
+Claim to_claim(const IniSection& s, const std::string& source) {
   Claim c;
   c.id = s.id;
   c.location = source + ":" + std::to_string(s.line);
+  if (c.id.find_first_of(" \t") != std::string::npos)
+    throw InputError(c.location + ": claim id '" + c.id + "' must be one word");
   const auto at = [&](std::size_t line) { return source + ":" + std::to_string(line) + ": " + s.id + ": "; };
-  const auto need = [&](const std::string& key) -> const Entry& {
+  const auto need = [&](const std::string& key) -> const IniEntry& {
     const auto it = s.entries.find(key);
     if (it == s.entries.end() || it->second.value.empty())
       throw InputError(c.location + ": claim " + s.id + " has no '" + key + "'");
@@ -237,7 +187,7 @@ Claim to_claim(const Section& s, const std::string& source) {
 
 std::vector<Claim> parse_claims(std::istream& in, const std::string& source) {
   std::vector<Claim> claims;
-  for (const auto& s : parse_ini(in, source)) claims.push_back(to_claim(s, source));
+  for (const auto& s : parse_ini(in, source, "claim")) claims.push_back(to_claim(s, source));
   if (claims.empty()) throw InputError(source + ": no claims");
   return claims;
 }
@@ -265,22 +215,19 @@ Measured measure(const Claim& claim, const std::string& data_dir) {
   }
   // Replicas: the values of one run are correlated across cells (a molecule crosses many between
   // collisions), which the single-run errors ignore; the scatter between independent runs does not.
-  const auto count = static_cast<double>(runs.size());
-  double mean = 0, single_err = 0;
-  for (const auto& m : runs) {
-    mean += m.value / count;
-    single_err += m.err / count;
-  }
-  double scatter = 0;
-  for (const auto& m : runs) scatter += (m.value - mean) * (m.value - mean) / (count - 1);
-  const double replica_err = std::sqrt(scatter / count);
+  std::vector<double> values, errors;
   double mean_r = 0;
-  for (const auto& m : runs) mean_r += m.r / count;
-  Measured m{mean, std::max(replica_err, single_err / std::sqrt(count)), "", mean_r};
+  for (const auto& m : runs) {
+    values.push_back(m.value);
+    errors.push_back(m.err);
+    mean_r += m.r / static_cast<double>(runs.size());
+  }
+  const ReplicaMean ensemble = combine_replicas(values, errors);
+  Measured m{ensemble.mean, ensemble.err, "", mean_r};
   m.detail = "mean of " + std::to_string(runs.size()) + " independent runs (";
   for (std::size_t k = 0; k < runs.size(); ++k) m.detail += (k ? ", " : "") + format("%.4g", runs[k].value);
-  m.detail += "); error: the larger of their scatter/sqrt(N) = " + format("%.2g", replica_err) +
-              " and the mean single-run error/sqrt(N) = " + format("%.2g", single_err / std::sqrt(count)) +
+  m.detail += "); error: the larger of their scatter/sqrt(N) = " + format("%.2g", ensemble.scatter_err) +
+              " and the mean single-run error/sqrt(N) = " + format("%.2g", ensemble.single_err) +
               "; run 1: " + runs.front().detail;
   return m;
 }
