@@ -201,8 +201,12 @@ void Simulation::choose_time_step(const Profile* sampled) {
     const double ratio = density[c] * mesh_.volume(c) / final_weight / (config_.particles_per_cell / 3);
     count_limit[c] = ratio >= 1 ? static_cast<int>(std::floor(std::log2(ratio))) : 0;
   }
-  dt_collision_time_ = *std::min_element(tau.begin(), tau.end());
-  if (!std::isfinite(dt_collision_time_) && config_.collisions) dt_collision_time_ = config_.kn0 / cbar(1.0);
+  // The shortest collision time: over the sampled cells themselves, or at R0 at density n0 (before any sample).
+  dt_collision_time_ = INFINITY;
+  if (config_.collisions) {
+    for (double t : tau_sampled) dt_collision_time_ = std::min(dt_collision_time_, t);
+    if (!std::isfinite(dt_collision_time_)) dt_collision_time_ = config_.kn0 / cbar(1.0);
+  }
   // The global step: the shortest collision time anywhere, capped by the first cell's crossing.
   dt_ = config_.collisions ? std::min(config_.step_factor * dt_collision_time_, allowed[0]) : allowed[0];
   // Levels: the largest 2^k a cell allows, made non-decreasing outward (a cell never steps longer than
