@@ -91,3 +91,20 @@ TEST_CASE("collisionless density at lambda0 = 5 follows the analytic collisionle
   CHECK(fraction >= 0.95);
   CHECK(worst < 5);
 }
+
+// Cell-local steps change the step at level boundaries; a molecule crossing one must reach the new level at a
+// uniform sampling phase, or the cells beside the boundary are mis-sampled (before that fix: two cells 2% low,
+// 6.2 sigma, at lambda0 = 5 with 3 levels).
+TEST_CASE("collisionless density at lambda0 = 5 with cell-local steps follows the analytic module") {
+  auto c = collisionless_case(5.0, 0.02);
+  c.step_levels = 8;
+  dsmc::Simulation sim(c);
+  const auto s = sim.run();
+  REQUIRE(s.steady);
+  REQUIRE(s.step_levels_used > 1);
+  const auto [fraction, worst] =
+      density_agreement(sim, [](double r) { return analytic::collisionless_state(5.0, r).n; });
+  MESSAGE("cells within 3 sigma: ", 100 * fraction, "%, worst ", worst, " sigma");
+  CHECK(fraction >= 0.95);
+  CHECK(worst < 5);
+}

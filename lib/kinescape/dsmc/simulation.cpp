@@ -300,11 +300,30 @@ void Simulation::move() {
           }
           if (vt_moved > 0) scale *= vt / vt_moved;  // reflected at R1: v_t follows the mirrored radius
         }
+        std::uint32_t cell = mesh_.locate(r);
+        if (cell_level_[cell] != level) {  // only with cell-local steps, and only at a level boundary
+          r = parts_.r[i];
+          vr = parts_.vr[i];
+          double vt = std::sqrt(vt2);
+          const Fate fate = cross_level(r, vr, vt, static_cast<int>(level), cell_level_[cell], streams_[t]);
+          if (fate != Fate::stays) {
+            if (fate == Fate::escaped) {
+              my_esc += 1;
+              my_esc_energy += vr * vr + vt * vt - 2 * mover_.gm / r;
+            } else {
+              my_abs += 1;
+            }
+            key_[i] = dead;
+            continue;
+          }
+          scale = vt2 > 0 ? vt / std::sqrt(vt2) : 1.0;
+          cell = mesh_.locate(r);
+        }
         parts_.r[i] = r;
         parts_.vr[i] = vr;
         parts_.vt1[i] *= scale;
         parts_.vt2[i] *= scale;
-        key_[i] = sort_key(mesh_.locate(r), r);
+        key_[i] = sort_key(cell, r);
       }
     }
     esc[t] = my_esc;
@@ -319,6 +338,34 @@ void Simulation::move() {
     absorbed_ += abs[t];
   }
   particle_steps_ += static_cast<double>(n);
+}
+
+Fate Simulation::cross_level(double& r, double& vr, double& vt, int level, int to, Engine& rng) const {
+  const double r1 = mesh_.r1();
+  const auto fly = [&](double dt) {
+    vt *= mover_.advance(r, vr, vt * vt, dt);
+    return r >= 1 && r < r1 ? Fate::stays : apply_boundaries(r, vr, vt, r1, mover_.gm);
+  };
+  const auto period = [&](int k) { return dt_ * static_cast<double>(1u << k); };
+  // Continues a molecule that just entered a cell of level `into` after whole steps of level `from` by a
+  // random whole number (0 .. 2^(into - from) - 1) of those steps: its phase is then uniform over the longer one.
+  const auto spread_phase = [&](int from, int into) {
+    if (into <= from) return Fate::stays;
+    const auto extra = static_cast<int>(uniform_open(rng) * static_cast<double>(1 << (into - from)));
+    return extra > 0 ? fly(extra * period(from)) : Fate::stays;
+  };
+  if (to > level) {
+    const Fate f = fly(period(level));
+    return f != Fate::stays ? f : spread_phase(level, cell_level_[mesh_.locate(r)]);
+  }
+  // Into a finer level: the step again in steps of that level, stopping at the first to end in a finer cell,
+  // whose overshoot past the boundary is then uniform over the finer step.
+  for (int k = 0; k < (1 << (level - to)); ++k) {
+    const Fate f = fly(period(to));
+    if (f != Fate::stays) return f;
+    if (cell_level_[mesh_.locate(r)] < level) break;
+  }
+  return spread_phase(to, cell_level_[mesh_.locate(r)]);
 }
 
 void Simulation::sort() {

@@ -3,6 +3,7 @@
 // boundaries, sort by cell, collide (NTC) and sample; transient until steady, one re-adaptation of
 // the mesh from the sampled density, then sampling in batches until the escape rate is known to
 // the target error.
+#include "kinescape/dsmc/boundary.hpp"
 #include "kinescape/dsmc/collide_vss.hpp"
 #include "kinescape/dsmc/kepler_mover.hpp"
 #include "kinescape/dsmc/particles.hpp"
@@ -118,6 +119,11 @@ class Simulation {
   double cell_dt(std::uint32_t c) const { return dt_ * static_cast<double>(1u << cell_level_[c]); }
   void inject();
   void move();
+  /// A molecule whose step of `level` from (r, vr, vt) ends in a cell of level `to`: its flight redone so
+  /// that it reaches the new level at a sampling phase uniform over that level's step. Arriving after a
+  /// shorter step over-weights a molecule's first sample in a longer-step level and under-weights it the other
+  /// way (measured: cells beside level boundaries 2% low in free molecular flow).
+  Fate cross_level(double& r, double& vr, double& vt, int level, int to, Engine& rng) const;
   void sort();
   /// cell * subcells + sub-cell of r (lo(cell) <= r < hi(cell)); a multiply, no division (hot path).
   std::uint32_t sort_key(std::uint32_t cell, double r) const {
