@@ -275,6 +275,16 @@ void Simulation::move() {
   team_->run([&](int t) {
     const auto [begin, end] = chunk(n, T, t);
     double my_esc = 0, my_esc_energy = 0, my_abs = 0;  // per thread, written back once (no false sharing)
+    // Molecule i left the domain (escaped at R1 or absorbed at R0) at (r, vr, vt).
+    const auto leaves = [&](std::size_t i, Fate fate, double r, double vr, double vt) {
+      if (fate == Fate::escaped) {
+        my_esc += 1;
+        my_esc_energy += vr * vr + vt * vt - 2 * mover_.gm / r;
+      } else {
+        my_abs += 1;
+      }
+      key_[i] = dead;
+    };
     for (std::size_t level = 0; level + 1 < level_begin_cell_.size(); ++level) {
       // The molecules are sorted by cell (the last sort), so a level is one index range.
       const std::size_t level_lo = std::max<std::size_t>(begin, offsets_[level_begin_cell_[level] * S]);
@@ -289,13 +299,7 @@ void Simulation::move() {
           const double vt_moved = vt;
           const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
           if (fate != Fate::stays) {
-            if (fate == Fate::escaped) {
-              my_esc += 1;
-              my_esc_energy += vr * vr + vt * vt - 2 * mover_.gm / r;
-            } else {
-              my_abs += 1;
-            }
-            key_[i] = dead;
+            leaves(i, fate, r, vr, vt);
             continue;
           }
           if (vt_moved > 0) scale *= vt / vt_moved;  // reflected at R1: v_t follows the mirrored radius
@@ -307,13 +311,7 @@ void Simulation::move() {
           double vt = std::sqrt(vt2);
           const Fate fate = cross_level(r, vr, vt, static_cast<int>(level), cell_level_[cell], streams_[t]);
           if (fate != Fate::stays) {
-            if (fate == Fate::escaped) {
-              my_esc += 1;
-              my_esc_energy += vr * vr + vt * vt - 2 * mover_.gm / r;
-            } else {
-              my_abs += 1;
-            }
-            key_[i] = dead;
+            leaves(i, fate, r, vr, vt);
             continue;
           }
           scale = vt2 > 0 ? vt / std::sqrt(vt2) : 1.0;
