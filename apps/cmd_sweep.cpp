@@ -19,6 +19,7 @@
 #include <mpi.h>
 #endif
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -135,7 +136,7 @@ nlohmann::json merge(const std::vector<io::SweepCase>& cases, const std::vector<
       phi.push_back(run.at("phi_over_phi00"));
       phi_err.push_back(run.at("phi_over_phi00_err"));
       energy.push_back(run.at("energy_escape"));
-      energy_err.push_back(run.value("energy_escape_err", 0.0));
+      energy_err.push_back(run.at("energy_escape_err"));
       steady = steady && run.at("steady").get<bool>();
       entry["replicas"].push_back({{"dir", t.dir},
                                    {"seed", run.at("config").at("seed")},
@@ -200,9 +201,9 @@ int run_sweep(int argc, char** argv) {
   if (vm.count("only")) {
     std::vector<io::SweepCase> chosen;
     for (const auto& name : vm["only"].as<std::vector<std::string>>()) {
-      bool found = false;
-      for (const auto& c : cases) found = found || (c.name == name && (chosen.push_back(c), true));
-      if (!found) throw InputError("--only '" + name + "': no such case in " + profile);
+      const auto it = std::find_if(cases.begin(), cases.end(), [&](const io::SweepCase& c) { return c.name == name; });
+      if (it == cases.end()) throw InputError("--only '" + name + "': no such case in " + profile);
+      chosen.push_back(*it);
     }
     cases = chosen;
   }

@@ -159,7 +159,7 @@ void Simulation::adopt_mesh(ShellMesh mesh) {
 void Simulation::choose_time_step(const Profile* sampled) {
   // Collision time l / cbar of each cell: from the sampled profile (its cell centres, before the
   // re-adaptation: the nearest sampled cell on either side, the shorter time) or the estimated density.
-  // The density (the lower neighbour's, for the molecule count below) likewise.
+  // The density likewise (the smaller of the two neighbours', for the molecule count below).
   const std::uint32_t cells = mesh_.cells();
   std::vector<double> tau(cells, INFINITY), density(cells, 0);
   std::vector<double> r_sampled, tau_sampled;
