@@ -188,6 +188,7 @@ Rate from_run(const ScaledCase& s, const po::variables_map& vm) {
   r.steady = record.at("steady").get<bool>();
   r.source = "dsmc-run";
   if (!r.steady) r.warnings.push_back("the run did NOT reach steady state: " + record.at("steady_reason").get<std::string>());
+  if (const auto bias = record.value("known_bias", std::string()); !bias.empty()) r.warnings.push_back(bias);
   return r;
 }
 

@@ -176,6 +176,7 @@ int run_run(int argc, char** argv) {
   std::cerr << "kinescape run: lambda0 = " << rc.lambda0 << ", Kn0 = " << rc.kn0 << ", R1 = " << rc.r1
             << ", model = " << dsmc::to_string(rc.model) << ", collisions = " << (rc.collisions ? "on" : "off")
             << ", seed = " << rc.seed << ", threads = " << rc.threads << ", cells = " << sim.mesh().cells() << '\n';
+  if (const auto bias = rc.known_bias(); !bias.empty()) std::cerr << "kinescape run: warning: " << bias << '\n';
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   using clock = std::chrono::steady_clock;

@@ -21,6 +21,11 @@ add_test(NAME cli/resume_is_byte_identical
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/resume_identical.sh $<TARGET_FILE:kinescape_cli>
                  ${CMAKE_CURRENT_BINARY_DIR}/resume_identical)
 set_tests_properties(cli/resume_is_byte_identical PROPERTIES LABELS validation)
+# Killed outright three times (only the periodic checkpoints survive) and resumed: the same bytes.
+add_test(NAME cli/crash_resume_loop_is_byte_identical
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/crash_resume_loop.sh $<TARGET_FILE:kinescape_cli>
+                 ${CMAKE_CURRENT_BINARY_DIR}/crash_resume_loop)
+set_tests_properties(cli/crash_resume_loop_is_byte_identical PROPERTIES LABELS validation)
 
 # kinescape sweep: the replica merge, reuse, and (with MPI) 2 ranks = serial, byte for byte.
 add_test(NAME cli/sweep_merges_replicas

@@ -9,6 +9,14 @@ namespace kinescape::dsmc {
 
 bool RunConfig::slow_to_settle() const { return collisions && lambda0 > 1.5; }
 
+std::string RunConfig::known_bias() const {
+  // Measured (paper.md, "The coarse warm-up biases transitional flow"): lambda0 = 2.5, Kn0 = 0.01, R1 = 12.
+  if (warmup_split <= 1) return {};
+  return "warmup-split = " + std::to_string(warmup_split) + ": the coarse warm-up (the default at 1.5 < lambda0 < 8) "
+         "was measured to bias Phi/Phi00 low by ~15% at lambda0 = 2.5, Kn0 = 0.01 (paper.md, 'The coarse warm-up "
+         "biases transitional flow'); --warmup-split 1 is the reference, about 15 times slower";
+}
+
 void RunConfig::resolve() {
   require_at_least("lambda0", lambda0, 0.0);
   require_positive("kn0", kn0);

@@ -56,6 +56,8 @@ struct RunConfig {
   /// 86 R0/C0); above, the exosphere's orbits with periapsis above the exobase fill through rare collisions
   /// (lambda0 = 10, Kn0 = 3e-3: Phi rising for ~300 R0/C0). Either way the transient lasts hundreds of R0/C0.
   bool slow_to_settle() const;
+  /// Non-empty once resolved where the options are known to bias the result (the drivers print it).
+  std::string known_bias() const;
 
   /// Fills the derived defaults (r1, batch_time, min_transient, max_transient) and validates every field
   /// (InputError naming the value and the accepted range).

@@ -67,6 +67,7 @@ nlohmann::ordered_json run_record(const dsmc::Simulation& sim, const dsmc::RunSu
   j["threads"] = cfg.threads;
   j["steady"] = s.steady;
   j["steady_reason"] = s.steady_reason;
+  j["known_bias"] = cfg.known_bias();  // empty unless the options are known to bias the result
   j["phi_over_phi00"] = s.phi;
   j["phi_over_phi00_err"] = s.phi_err;
   j["energy_escape"] = s.energy_escape;
