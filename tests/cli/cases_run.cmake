@@ -41,8 +41,8 @@ kinescape_cli_test(run_out_not_creatable EXIT 2 REGEX "--out '/proc/kinescape-no
                    ARGS run --lambda0 1 --kn0 0.01 --out /proc/kinescape-no/x)
 kinescape_cli_test(run_replay_with_physics EXIT 2 REGEX "--lambda0 cannot be combined with --replay" ONE_LINE
                    ARGS run --replay whatever.json --lambda0 3)
-# The default coarse warm-up of transitional flow: the run goes on, with a warning naming the measured bias.
+# A coarse warm-up coarser than the default: the run goes on, with a warning naming the measured bias.
 kinescape_cli_test(run_coarse_warmup_warns EXIT 3
-  REGEX "warning: warmup-split = 15: the coarse warm-up \\(the default at 1.5 < lambda0 < 8\\) was measured to bias"
-  ARGS run --lambda0 2.5 --kn0 0.01 --r1 12 --max-time 0.5 --progress never
+  REGEX "warning: warmup-split = 15 leaves 2 molecules per cell at n0 in the coarse warm-up \\(fewer than 6\\): two per cell were measured to bias"
+  ARGS run --lambda0 2.5 --kn0 0.01 --r1 12 --warmup-split 15 --max-time 0.5 --progress never
        --out ${CMAKE_CURRENT_BINARY_DIR}/run_coarse_warmup_warns)

@@ -224,6 +224,10 @@ TEST_CASE("run.json import: hard-sphere collisional runs only, a missing exobase
   run["config"]["collisions"] = true;
   run["config"]["model"] = "vhs";
   CHECK(error_of([&] { point_from_run(run, "x"); }).find("model vhs") != std::string::npos);
+  run["config"]["model"] = "hs";
+  run["config"]["warmup_split"] = 15;  // two molecules per cell in the warm-up: a known bias
+  CHECK(error_of([&] { point_from_run(run, "x"); }).find("x: known bias (warmup-split = 15 leaves 2") !=
+        std::string::npos);
   CHECK(error_of([&] { point_from_run(nlohmann::json::object(), "y"); }).find("y: not a kinescape run.json") !=
         std::string::npos);
 }

@@ -129,6 +129,8 @@ TablePoint point_from_run(const nlohmann::json& run, const std::string& source) 
     if (cfg.at("model").get<std::string>() != "hs")
       throw InputError(source + ": model " + cfg.at("model").get<std::string>() +
                        " (the table holds hard-sphere runs, model hs)");
+    if (const auto bias = dsmc::RunConfig::from_json(cfg).known_bias(); !bias.empty())
+      throw InputError(source + ": known bias (" + bias + "); the table takes runs without one");
     TablePoint p;
     p.lambda0 = run.at("lambda0").get<double>();
     p.kn0 = run.at("kn0").get<double>();

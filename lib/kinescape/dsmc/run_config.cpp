@@ -10,11 +10,12 @@ namespace kinescape::dsmc {
 bool RunConfig::slow_to_settle() const { return collisions && lambda0 > 1.5; }
 
 std::string RunConfig::known_bias() const {
-  // Measured (paper.md, "The coarse warm-up biases transitional flow"): lambda0 = 2.5, Kn0 = 0.01, R1 = 12.
-  if (warmup_split <= 1) return {};
-  return "warmup-split = " + std::to_string(warmup_split) + ": the coarse warm-up (the default at 1.5 < lambda0 < 8) "
-         "was measured to bias Phi/Phi00 low by ~15% at lambda0 = 2.5, Kn0 = 0.01 (paper.md, 'The coarse warm-up "
-         "biases transitional flow'); --warmup-split 1 is the reference, about 15 times slower";
+  if (warmup_split <= 1 || particles_per_cell / warmup_split >= min_warmup_molecules_per_cell) return {};
+  return "warmup-split = " + std::to_string(warmup_split) + " leaves " +
+         format_number(particles_per_cell / warmup_split) + " molecules per cell at n0 in the coarse warm-up (fewer than " +
+         format_number(min_warmup_molecules_per_cell) + "): two per cell were measured to bias Phi/Phi00 low by 12% at "
+         "lambda0 = 2.5, Kn0 = 0.01 (paper.md, 'The coarse warm-up'); the default split keeps at least " +
+         format_number(min_warmup_molecules_per_cell);
 }
 
 void RunConfig::resolve() {
@@ -56,7 +57,9 @@ void RunConfig::resolve() {
   // No coarse warm-up for lambda0 >= 8: what settles slowly there is the exosphere, where the copies of a
   // split molecule would stay together (they rarely collide) and add no information.
   if (warmup_split == 0)
-    warmup_split = slow_to_settle() && lambda0 < 8 ? std::clamp(static_cast<int>(particles_per_cell / 2), 1, 15) : 1;
+    warmup_split = slow_to_settle() && lambda0 < 8
+                       ? std::clamp(static_cast<int>(particles_per_cell / min_warmup_molecules_per_cell), 1, 15)
+                       : 1;
   require_between("warmup-split", warmup_split, 1, 64);
   if (particles_per_cell / warmup_split < 1)
     throw InputError("warmup-split = " + std::to_string(warmup_split) + " leaves fewer than one molecule per cell at n0 (accepted: <= particles-per-cell = " + format_number(particles_per_cell) + ")");

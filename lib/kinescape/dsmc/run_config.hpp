@@ -44,8 +44,8 @@ struct RunConfig {
   std::string initial_state = "auto";
   // Coarse warm-up: the transient runs with warmup_split times fewer (heavier) molecules until it is
   // steady, then every molecule is split and the full-resolution gas must prove steady again before
-  // sampling. 0 = auto: 15 (at most particles_per_cell / 2: two molecules per cell at n0 still collide)
-  // where slow_to_settle() and lambda0 < 8, otherwise 1 (none).
+  // sampling. 0 = auto: the largest split that keeps min_warmup_molecules_per_cell molecules per cell at
+  // n0 (5 at the default 30), at most 15, where slow_to_settle() and lambda0 < 8, otherwise 1 (none).
   int warmup_split = 0;
   // Run control
   std::uint64_t seed = 1;
@@ -56,6 +56,10 @@ struct RunConfig {
   /// 86 R0/C0); above, the exosphere's orbits with periapsis above the exobase fill through rare collisions
   /// (lambda0 = 10, Kn0 = 3e-3: Phi rising for ~300 R0/C0). Either way the transient lasts hundreds of R0/C0.
   bool slow_to_settle() const;
+  /// Fewest molecules per n0-cell a coarse warm-up may keep without a known bias: with two, the warm-up
+  /// settled 12% below the full-resolution Phi/Phi00 at lambda0 = 2.5, Kn0 = 0.01 (paper.md, "The coarse
+  /// warm-up"), a state the short watch after the split cannot relax; with six it agreed within errors.
+  static constexpr double min_warmup_molecules_per_cell = 6;
   /// Non-empty once resolved where the options are known to bias the result (the drivers print it).
   std::string known_bias() const;
 

@@ -1,0 +1,43 @@
+#include "kinescape/dsmc/run_config.hpp"
+
+#include <doctest/doctest.h>
+
+using kinescape::dsmc::RunConfig;
+
+namespace {
+
+RunConfig resolved(double lambda0, double particles_per_cell = 30, int warmup_split = 0, bool collisions = true) {
+  RunConfig c;
+  c.lambda0 = lambda0;
+  c.kn0 = 0.01;
+  c.r1 = 12;
+  c.particles_per_cell = particles_per_cell;
+  c.warmup_split = warmup_split;
+  c.collisions = collisions;
+  c.resolve();
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("the default coarse warm-up keeps six molecules per n0-cell and carries no known bias") {
+  const RunConfig c = resolved(2.5);
+  CHECK(c.warmup_split == 5);
+  CHECK(c.known_bias().empty());
+  CHECK(resolved(3, 60).warmup_split == 10);
+  CHECK(resolved(3, 300).warmup_split == 15);  // capped
+  CHECK(resolved(3, 10).warmup_split == 1);    // too few molecules to coarsen
+}
+
+TEST_CASE("no coarse warm-up where the flow settles fast or the gas is bound") {
+  CHECK(resolved(1.5).warmup_split == 1);
+  CHECK(resolved(8).warmup_split == 1);
+  CHECK(resolved(3, 30, 0, false).warmup_split == 1);
+}
+
+TEST_CASE("a coarser warm-up than six molecules per cell is named as a known bias") {
+  const std::string bias = resolved(2.5, 30, 15).known_bias();
+  CHECK(bias.find("warmup-split = 15 leaves 2 molecules per cell") != std::string::npos);
+  CHECK(resolved(2.5, 30, 6).known_bias().find("leaves 5 molecules") != std::string::npos);
+  CHECK(resolved(2.5, 30, 5).known_bias().empty());
+}
