@@ -253,6 +253,25 @@ TEST_CASE("add_runs stores sources relative to the table, combines repeated runs
   fs::remove_all(dir);
 }
 
+TEST_CASE("a run whose bias became known after it entered a row leaves the row when the row is next touched") {
+  const fs::path dir = scratch("drop");
+  dsmc::RunConfig c;
+  c.lambda0 = 2.5;
+  c.kn0 = 0.01;
+  nlohmann::json old_run = fake_run(c, 0.22, 0.003);
+  write_run(dir / "runs" / "old", old_run);
+  EscapeTable t;
+  add_runs(t, std::vector<std::string>{(dir / "runs" / "old").string()}, dir.string());
+  old_run["config"]["warmup_split"] = 15;  // as the runs of the first coarse warm-up were made
+  write_run(dir / "runs" / "old", old_run);
+  write_run(dir / "runs" / "new", fake_run(c, 0.25, 0.005));
+  const auto lines = add_runs(t, std::vector<std::string>{(dir / "runs" / "new").string()}, dir.string());
+  REQUIRE(t.points.size() == 1);
+  CHECK(t.points.front().sources == std::vector<std::string>{"runs/new"});
+  CHECK(t.points.front().phi == 0.25);
+  CHECK(lines.front().find("(dropped runs/old: known bias)") != std::string::npos);
+}
+
 TEST_CASE("a finished run is reused only for the same configuration (threads and max-time aside), engine and target") {
   const fs::path dir = scratch("reuse");
   dsmc::RunConfig c;

@@ -402,6 +402,7 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
   struct Touched {
     double lambda0, kn0;
     std::vector<std::string> sources;
+    std::size_t inherited = 0;  // the first sources, those the row already listed
     int added = 0;
   };
   std::vector<Touched> touched;
@@ -412,9 +413,12 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
       return same_value(t.lambda0, p.lambda0) && same_value(t.kn0, p.kn0);
     });
     if (it == touched.end()) {
-      touched.push_back({p.lambda0, p.kn0, {}, 0});
+      touched.push_back({p.lambda0, p.kn0, {}, 0, 0});
       it = std::prev(touched.end());
-      if (const TablePoint* old = table.find(p.lambda0, p.kn0)) it->sources = old->sources;
+      if (const TablePoint* old = table.find(p.lambda0, p.kn0)) {
+        it->sources = old->sources;
+        it->inherited = old->sources.size();
+      }
     }
     if (std::ranges::find(it->sources, source) == it->sources.end()) {
       it->sources.push_back(source);
@@ -424,9 +428,19 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
   std::vector<std::string> lines;
   for (const auto& t : touched) {
     std::vector<TablePoint> runs;
-    for (const auto& s : t.sources) {
+    std::string dropped;
+    for (std::size_t k = 0; k < t.sources.size(); ++k) {
+      const std::string& s = t.sources[k];
       const fs::path dir = fs::path(s).is_absolute() ? fs::path(s) : fs::path(table_dir) / s;
-      TablePoint p = point_from_run(read_run_json(dir), dir.string());
+      const nlohmann::json run = read_run_json(dir);
+      // A run the row held before its bias became known leaves it when the row is next touched.
+      if (k < t.inherited && run.contains("config")) {
+        if (const auto bias = dsmc::RunConfig::from_json(run["config"]).known_bias(); !bias.empty()) {
+          dropped += " (dropped " + s + ": known bias)";
+          continue;
+        }
+      }
+      TablePoint p = point_from_run(run, dir.string());
       p.sources = {s};
       runs.push_back(std::move(p));
     }
@@ -437,6 +451,7 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
     line += runs.size() > 1 ? " (" + std::to_string(runs.size()) + " runs combined by inverse-variance weighting)"
                             : "";
     if (t.added == 0) line += " (already in the table: re-read)";
+    line += dropped;
     if (!c.steady) line += " [NOT steady]";
     lines.push_back(line);
   }
