@@ -6,10 +6,11 @@ using kinescape::dsmc::RunConfig;
 
 namespace {
 
-RunConfig resolved(double lambda0, double particles_per_cell = 30, int warmup_split = 0, bool collisions = true) {
+RunConfig resolved(double lambda0, double particles_per_cell = 30, int warmup_split = 0, bool collisions = true,
+                   double kn0 = 0.01) {
   RunConfig c;
   c.lambda0 = lambda0;
-  c.kn0 = 0.01;
+  c.kn0 = kn0;
   c.r1 = 12;
   c.particles_per_cell = particles_per_cell;
   c.warmup_split = warmup_split;
@@ -40,4 +41,19 @@ TEST_CASE("a coarser warm-up than six molecules per cell is named as a known bia
   CHECK(bias.find("warmup-split = 15 leaves 2 molecules per cell") != std::string::npos);
   CHECK(resolved(2.5, 30, 6).known_bias().find("leaves 5 molecules") != std::string::npos);
   CHECK(resolved(2.5, 30, 5).known_bias().empty());
+}
+
+TEST_CASE("a collisional gas that fills slowly waits slow_fill_time before sampling, one crossing elsewhere") {
+  CHECK(resolved(10).min_transient == RunConfig::slow_fill_time);
+  CHECK(resolved(3, 30, 0, true, 0.1).min_transient == RunConfig::slow_fill_time);
+  CHECK(resolved(10, 30, 0, true, 1).min_transient == 13);   // no collisional layer: one crossing, 2 + (R1 - 1)
+  CHECK(resolved(10, 30, 0, false).min_transient == 13);     // collisionless
+  CHECK(resolved(1).min_transient == 13);                    // lambda0 <= 1.5: the outflow settles in a crossing
+  RunConfig short_domain;
+  short_domain.lambda0 = 10;
+  short_domain.kn0 = 0.01;
+  short_domain.r1 = 2;
+  short_domain.max_transient = 100;
+  short_domain.resolve();
+  CHECK(short_domain.min_transient == 100);  // never beyond the allowed transient
 }

@@ -16,6 +16,9 @@ TEST_CASE("below the exobase n(r) is barometric and T ~ T0, and the number flux 
   c.r1 = 6;
   c.particles_per_cell = 400;
   c.target_error = 0.2;  // the profile, not the (rare) escape, is under test here
+  // One crossing, not the default slow_fill_time: the layer below the exobase settles within it, while the
+  // exosphere whose filling the default waits for only moves the escape rate (31 s instead of 117 s here).
+  c.min_transient = 2 + (c.r1 - 1);
   c.min_batches = 20;
   c.seed = 3;
   c.threads = 2;

@@ -49,8 +49,11 @@ void RunConfig::resolve() {
   // subsonic and fills the domain at the escape rate.
   if (max_transient == 0) max_transient = 20 + (slow_to_settle() ? 200 : 6) * (r1 - 1);
   require_positive("max-transient", max_transient);
-  // The front of the expanding gas must at least have crossed the domain once.
-  if (min_transient == 0) min_transient = 2 + (r1 - 1);
+  // The front of the expanding gas must at least have crossed the domain once. A collisional layer under a
+  // slowly filling extended atmosphere or exosphere passes the steady-state tests early, while its rare
+  // escapes leave them no power to see the drift: at least slow_fill_time there.
+  if (min_transient == 0)
+    min_transient = std::min(max_transient, std::max(2 + (r1 - 1), slow_to_settle() && kn0 < 1 ? slow_fill_time : 0.0));
   require_between("min-transient", min_transient, 0.0, max_transient, true);
   for (double r : vdf_radii) require_between("vdf-radius", r, 1.0, r1, false, true);
   require_between("threads", threads, 1, 256);

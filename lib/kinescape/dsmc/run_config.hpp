@@ -36,7 +36,8 @@ struct RunConfig {
   double target_error = 0.01;      // stop sampling when sigma(Phi)/Phi <= this
   double max_time = 0;             // wall-clock seconds; 0 = unlimited
   double max_transient = 0;        // simulated time allowed to reach steady state; 0 = default
-  double min_transient = 0;        // simulated time before steadiness may be declared; 0 = default (2 + R1 - 1)
+  double min_transient = 0;        // simulated time before steadiness may be declared; 0 = default (2 + R1 - 1,
+                                   // at least slow_fill_time where slow_to_settle() and Kn0 < 1)
   std::vector<double> vdf_radii;   // v_par histograms at these radii
   // Start: "empty" (evaporation into vacuum, the paper's start), "barometric" (isothermal hydrostatic gas
   // at T0 below the barometric exobase: bound atmospheres settle far sooner), or "auto" (barometric for
@@ -60,6 +61,11 @@ struct RunConfig {
   /// settled 12% below the full-resolution Phi/Phi00 at lambda0 = 2.5, Kn0 = 0.01 (paper.md, "The coarse
   /// warm-up"), a state the short watch after the split cannot relax; with six it agreed within errors.
   static constexpr double min_warmup_molecules_per_cell = 6;
+  /// Least transient (R0/C0) of a collisional gas with lambda0 > 1.5 and a collisional layer (Kn0 < 1): sampled
+  /// from the default t = 16, lambda0 = 10, Kn0 = 0.1 gave 29% less than from t >= 50 and lambda0 = 10, Kn0 = 3e-3
+  /// (R1 = 6, from t = 15) 30% less than from t = 300; lambda0 = 3, Kn0 = 0.1 kept rising up to t ~ 400 (from
+  /// t = 146: -6%). paper.md, "Early sampling in slowly filling atmospheres".
+  static constexpr double slow_fill_time = 400;
   /// Non-empty once resolved where the options are known to bias the result (the drivers print it).
   std::string known_bias() const;
 
