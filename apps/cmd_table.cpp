@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 constexpr const char* usage =
     "Usage: kinescape table build --lambda0 L1,L2,... --kn0 K1,K2,... --dir DIR [--target-error E] [--threads N]\n"
     "                             [--max-time-per-point S] [--profile LABEL] [run options: --r1, --particles-per-cell, ...]\n"
-    "       kinescape table add RUN_DIR... --dir DIR\n"
+    "       kinescape table add RUN_DIR... --dir DIR [--skip-biased]\n"
     "       kinescape table show --dir DIR [--json]\n"
     "  build runs every grid point through the DSMC engine (as `kinescape run` does) into DIR/runs/l<L>_k<K>/,\n"
     "  reusing a point whose run.json has the same configuration (threads and max-time aside) and reached its\n"
@@ -161,11 +161,20 @@ int add(int argc, char** argv) {
     if ((a == "--dir" || a == "--config") && i + 1 < argc) rest.push_back(argv[++i]);
   }
   po::options_description opts("table add options");
-  opts.add_options()("dir", po::value<std::string>(), "table directory (table.dat), required");
+  opts.add_options()("dir", po::value<std::string>(), "table directory (table.dat), required")(
+      "skip-biased", po::bool_switch(), "leave out, with a line saying why, runs with a known bias (else an error)");
   po::variables_map vm;
   if (!parse(static_cast<int>(rest.size()), rest.data(), usage, opts, vm)) return exit_ok;
   const std::string dir = required<std::string>(vm, "dir");
   if (run_dirs.empty()) throw InputError("missing run directories (usage: kinescape table add RUN_DIR... --dir DIR)");
+  if (vm["skip-biased"].as<bool>()) {
+    std::erase_if(run_dirs, [](const std::string& d) {
+      const std::string bias = bodies::known_bias_of_run(bodies::read_run_json(d));
+      if (!bias.empty()) std::printf("left out %s: known bias (%s)\n", d.c_str(), bias.c_str());
+      return !bias.empty();
+    });
+    if (run_dirs.empty()) throw InputError("no run left to add: every one has a known bias (the lines above)");
+  }
   bodies::EscapeTable table = load_or_new(dir);
   for (const auto& line : bodies::add_runs(table, run_dirs, dir)) std::printf("%s\n", line.c_str());
   add_provenance(table, command_line(argc, argv));

@@ -108,3 +108,13 @@ kinescape_cli_test(table_build_show EXIT 0 REGEX "1 points. interpolation grid 1
 set_tests_properties(cli/table_build_clean PROPERTIES FIXTURES_SETUP body_tiny_clean LABELS unit)
 set_tests_properties(cli/table_build_tiny PROPERTIES FIXTURES_REQUIRED body_tiny_clean FIXTURES_SETUP body_tiny_built)
 set_tests_properties(cli/table_build_reuse cli/table_build_show PROPERTIES FIXTURES_REQUIRED body_tiny_built)
+# A run with a known bias (tests/data/run_early_sampled: lambda0 = 10, Kn0 = 0.1, --min-transient 5, made by
+# `kinescape run --lambda0 10 --kn0 0.1 --r1 3 --min-transient 5 --target-error 0.3`): refused, or left out
+# with --skip-biased; nothing is written either way.
+set(early_sampled_run ${PROJECT_SOURCE_DIR}/tests/data/run_early_sampled)
+kinescape_cli_test(table_add_refuses_known_bias EXIT 2
+  REGEX "run_early_sampled: known bias \\(min-transient = 5 R0/C0 is below 400 for a collisional gas" ONE_LINE
+  ARGS table add ${early_sampled_run} --dir ${CMAKE_CURRENT_BINARY_DIR}/table_add_biased)
+kinescape_cli_test(table_add_skip_biased EXIT 2
+  REGEX "left out .*run_early_sampled: known bias \\(min-transient = 5.*no run left to add: every one has a known bias"
+  ARGS table add ${early_sampled_run} --dir ${CMAKE_CURRENT_BINARY_DIR}/table_add_biased --skip-biased)

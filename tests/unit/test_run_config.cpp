@@ -57,3 +57,25 @@ TEST_CASE("a collisional gas that fills slowly waits slow_fill_time before sampl
   short_domain.resolve();
   CHECK(short_domain.min_transient == 100);  // never beyond the allowed transient
 }
+
+TEST_CASE("sampling before slow_fill_time where it applies is named as a known bias, and biases add up") {
+  RunConfig c;
+  c.lambda0 = 10;
+  c.kn0 = 0.1;
+  c.r1 = 12;
+  c.min_transient = 50;
+  c.resolve();
+  CHECK(c.known_bias().find("min-transient = 50 R0/C0 is below 400") != std::string::npos);
+  c.kn0 = 1;  // no collisional layer: no bias
+  CHECK(c.known_bias().empty());
+  RunConfig both;
+  both.lambda0 = 3;
+  both.kn0 = 0.01;
+  both.r1 = 12;
+  both.min_transient = 100;
+  both.warmup_split = 15;
+  both.resolve();
+  const std::string bias = both.known_bias();
+  CHECK(bias.find("warmup-split = 15 leaves 2") == 0);
+  CHECK(bias.find("; min-transient = 100 R0/C0") != std::string::npos);
+}

@@ -108,6 +108,8 @@ std::string stored_source(const std::string& run_dir, const std::string& table_d
   return s;
 }
 
+}  // namespace
+
 nlohmann::json read_run_json(const fs::path& dir) {
   const fs::path path = dir / "run.json";
   std::ifstream in(path);
@@ -119,7 +121,10 @@ nlohmann::json read_run_json(const fs::path& dir) {
   }
 }
 
-}  // namespace
+std::string known_bias_of_run(const nlohmann::json& run) {
+  if (!run.contains("config")) return {};
+  return dsmc::RunConfig::from_json(run.at("config")).known_bias();
+}
 
 TablePoint point_from_run(const nlohmann::json& run, const std::string& source) {
   try {
@@ -129,7 +134,7 @@ TablePoint point_from_run(const nlohmann::json& run, const std::string& source) 
     if (cfg.at("model").get<std::string>() != "hs")
       throw InputError(source + ": model " + cfg.at("model").get<std::string>() +
                        " (the table holds hard-sphere runs, model hs)");
-    if (const auto bias = dsmc::RunConfig::from_json(cfg).known_bias(); !bias.empty())
+    if (const auto bias = known_bias_of_run(run); !bias.empty())
       throw InputError(source + ": known bias (" + bias + "); the table takes runs without one");
     TablePoint p;
     p.lambda0 = run.at("lambda0").get<double>();
@@ -434,11 +439,9 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
       const fs::path dir = fs::path(s).is_absolute() ? fs::path(s) : fs::path(table_dir) / s;
       const nlohmann::json run = read_run_json(dir);
       // A run the row held before its bias became known leaves it when the row is next touched.
-      if (k < t.inherited && run.contains("config")) {
-        if (const auto bias = dsmc::RunConfig::from_json(run["config"]).known_bias(); !bias.empty()) {
-          dropped += " (dropped " + s + ": known bias)";
-          continue;
-        }
+      if (k < t.inherited && !known_bias_of_run(run).empty()) {
+        dropped += " (dropped " + s + ": known bias)";
+        continue;
       }
       TablePoint p = point_from_run(run, dir.string());
       p.sources = {s};

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <iosfwd>
 #include <optional>
 #include <span>
@@ -28,6 +29,13 @@ struct TablePoint {
   int runs = 1;
   std::vector<std::string> sources;   ///< run directories (relative to the table's directory when inside it)
 };
+
+/// DIR/run.json (InputError naming the file when it cannot be read or parsed).
+nlohmann::json read_run_json(const std::filesystem::path& dir);
+
+/// Why a run's configuration is known to bias its result (RunConfig::known_bias of its config, so a run made
+/// before the bias was known is judged by today's rules); empty when there is none.
+std::string known_bias_of_run(const nlohmann::json& run);
 
 /// The point of one run.json; source names it. Refuses runs that are not collisional hard spheres
 /// (the table's gas) and records missing keys as InputError naming the source.

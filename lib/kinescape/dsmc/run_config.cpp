@@ -10,12 +10,18 @@ namespace kinescape::dsmc {
 bool RunConfig::slow_to_settle() const { return collisions && lambda0 > 1.5; }
 
 std::string RunConfig::known_bias() const {
-  if (warmup_split <= 1 || particles_per_cell / warmup_split >= min_warmup_molecules_per_cell) return {};
-  return "warmup-split = " + std::to_string(warmup_split) + " leaves " +
-         format_number(particles_per_cell / warmup_split) + " molecules per cell at n0 in the coarse warm-up (fewer than " +
-         format_number(min_warmup_molecules_per_cell) + "): two per cell were measured to bias Phi/Phi00 low by 12% at "
-         "lambda0 = 2.5, Kn0 = 0.01 (paper.md, 'The coarse warm-up'); the default split keeps at least " +
-         format_number(min_warmup_molecules_per_cell);
+  std::string bias;
+  if (warmup_split > 1 && particles_per_cell / warmup_split < min_warmup_molecules_per_cell)
+    bias = "warmup-split = " + std::to_string(warmup_split) + " leaves " +
+           format_number(particles_per_cell / warmup_split) + " molecules per cell at n0 in the coarse warm-up (fewer than " +
+           format_number(min_warmup_molecules_per_cell) + "): two per cell were measured to bias Phi/Phi00 low by 12% at "
+           "lambda0 = 2.5, Kn0 = 0.01 (paper.md, 'The coarse warm-up'); the default split keeps at least " +
+           format_number(min_warmup_molecules_per_cell);
+  if (slow_to_settle() && kn0 < 1 && min_transient < std::min(max_transient, slow_fill_time))
+    bias += (bias.empty() ? "" : "; ") + std::string("min-transient = ") + format_number(min_transient) +
+            " R0/C0 is below " + format_number(slow_fill_time) + " for a collisional gas with lambda0 > 1.5 and Kn0 < 1: "
+            "sampling that early was measured up to 30% low (paper.md, 'Early sampling in slowly filling atmospheres')";
+  return bias;
 }
 
 void RunConfig::resolve() {

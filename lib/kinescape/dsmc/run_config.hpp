@@ -66,7 +66,8 @@ struct RunConfig {
   /// (R1 = 6, from t = 15) 30% less than from t = 300; lambda0 = 3, Kn0 = 0.1 kept rising up to t ~ 400 (from
   /// t = 146: -6%). paper.md, "Early sampling in slowly filling atmospheres".
   static constexpr double slow_fill_time = 400;
-  /// Non-empty once resolved where the options are known to bias the result (the drivers print it).
+  /// Non-empty once resolved where the options are known to bias the result (the drivers print it): a warm-up
+  /// coarser than min_warmup_molecules_per_cell, or a minimum transient below slow_fill_time where it applies.
   std::string known_bias() const;
 
   /// Fills the derived defaults (r1, batch_time, min_transient, max_transient) and validates every field
