@@ -7,6 +7,9 @@ n_values = words(lambda_values)
 colour(i) = word("#1f4e9c #2ca02c #d62728 #9467bd #ff7f0e #000000 #8c564b #17becf", i)
 kn0 = lambda_0_kn0
 r_max = lambda_0_r1
+# A legend entry names its run's Kn0 where the profile runs that value at another Kn0 than the title's.
+kn0_of(i) = real(word(lambda_kn0s, i))
+label(i) = sprintf("{/Symbol l}_0 = %s", word(lambda_values, i)) . (kn0_of(i) != kn0 && kn0_of(i) == kn0_of(i) ? sprintf(" (Kn_0 = %g)", kn0_of(i)) : "")
 # The first three values of the sweep are 0, 1, 2: the isentropic tables the declaration draws.
 iso(i) = sprintf("isentropic_%s.dat", word(lambda_values, i))
 
@@ -32,7 +35,7 @@ do for [kind in "png pdf"] {
   set ylabel "n / n_0"
   set yrange [*:2]
   set key bottom left
-  plot for [i=1:n_values] run(word(lambda_values, i)) u 1:2 w l lw 2 lc rgb colour(i) t sprintf("{/Symbol l}_0 = %s", word(lambda_values, i)), \
+  plot for [i=1:n_values] run(word(lambda_values, i)) u 1:2 w l lw 2 lc rgb colour(i) t label(i), \
        for [i=1:3] iso(i) u 1:2 w l dt 2 lw 1.5 lc rgb colour(i) notitle
   unset logscale y
   set format y "%g"
@@ -43,7 +46,7 @@ do for [kind in "png pdf"] {
   set format y "10^{%T}"
   set key bottom right
   plot 1 w l lc rgb "gray60" notitle, \
-       for [i=1:n_values] run(word(lambda_values, i)) u 1:($7 > 0 ? $7 : NaN) w l lw 2 lc rgb colour(i) t sprintf("{/Symbol l}_0 = %s", word(lambda_values, i)), \
+       for [i=1:n_values] run(word(lambda_values, i)) u 1:($7 > 0 ? $7 : NaN) w l lw 2 lc rgb colour(i) t label(i), \
        for [i=1:3] iso(i) u 1:5 w l dt 2 lw 1.5 lc rgb colour(i) notitle
   unset logscale y
   set format y "%g"
@@ -51,14 +54,14 @@ do for [kind in "png pdf"] {
   set ylabel "T_{||} / T_0"
   set yrange [0:1.1]
   set key top right
-  plot for [i=1:n_values] run(word(lambda_values, i)) u 1:5 w l lw 2 lc rgb colour(i) t sprintf("{/Symbol l}_0 = %s", word(lambda_values, i)), \
+  plot for [i=1:n_values] run(word(lambda_values, i)) u 1:5 w l lw 2 lc rgb colour(i) t label(i), \
        for [i=1:3] iso(i) u 1:4 w l dt 2 lw 1.5 lc rgb colour(i) notitle
 
   set ylabel "T_⊥ / T_{||}"
   set yrange [0:1.2]
   set key bottom left
   plot 1 w l lc rgb "gray60" notitle, \
-       for [i=1:n_values] run(word(lambda_values, i)) u 1:($6 / $5) w l lw 2 lc rgb colour(i) t sprintf("{/Symbol l}_0 = %s", word(lambda_values, i))
+       for [i=1:n_values] run(word(lambda_values, i)) u 1:($6 / $5) w l lw 2 lc rgb colour(i) t label(i)
   unset multiplot
   set output
 }

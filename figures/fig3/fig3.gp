@@ -8,6 +8,12 @@ l_max = STATS_max
 stats "lambda.dat" u 16 nooutput
 unsteady_title = STATS_min == 0 ? "not steady" : ""   # the legend names it only when a run was not steady
 kn0 = lambda_0_kn0
+# A profile may run some lambda0 at another Kn0 (standard: the transition at 0.01): those points are open.
+stats "lambda.dat" u 3 nooutput
+kn0_other = STATS_min != kn0 ? STATS_min : STATS_max
+other_title = kn0_other != kn0 ? sprintf("DSMC at Kn_0 = %g", kn0_other) : ""
+at_kn0(y) = $3 == kn0 ? y : NaN
+at_other(y) = $3 != kn0 ? y : NaN
 
 set xrange [-0.3:l_max + 0.5]
 set key spacing 1.15 samplen 2.5
@@ -39,7 +45,8 @@ do for [kind in "png pdf"] {
   plot (1 + x) * exp(-x) w l dt 3 lw 2 lc rgb "gray30" t "free molecular (1 + {/Symbol l}_0) e^{-{/Symbol l}_0}", \
        "lambda.dat" u 2:7 w lp pt 4 ps 1 lw 1.5 lc rgb "#2ca02c" t "Jeans at the nominal exobase", \
        "" u 2:8 w lp pt 8 ps 1 dt 2 lw 1.5 lc rgb "#ff7f0e" t "modified Jeans (drift u) at the exobase", \
-       "" u 2:5:6 w yerrorbars pt 7 ps 1.2 lw 1.5 lc rgb "#1f4e9c" t "DSMC {/Symbol F} ± 1 σ", \
+       "" u 2:(at_kn0($5)):6 w yerrorbars pt 7 ps 1.2 lw 1.5 lc rgb "#1f4e9c" t "DSMC {/Symbol F} ± 1 σ", \
+       "" u 2:(at_other($5)):6 w yerrorbars pt 6 ps 1.2 lw 1.5 lc rgb "#1f4e9c" t other_title, \
        "" u 2:($16 == 0 ? $5 : NaN) w p pt 6 ps 2.5 lc rgb "red" t unsteady_title
   set size 1, 0.36
   set origin 0, 0
@@ -53,7 +60,8 @@ do for [kind in "png pdf"] {
   set format y "%g"
   set key top right
   plot 1 w l lc rgb "gray60" notitle, \
-       "lambda.dat" u 2:($7 > 0 ? $5 / $7 : NaN):($7 > 0 ? $6 / $7 : NaN) w yerrorbars pt 7 ps 1.2 lw 1.5 lc rgb "#1f4e9c" t "DSMC / Jeans ± 1 σ", \
+       "lambda.dat" u 2:($7 > 0 ? at_kn0($5 / $7) : NaN):($7 > 0 ? $6 / $7 : NaN) w yerrorbars pt 7 ps 1.2 lw 1.5 lc rgb "#1f4e9c" t "DSMC / Jeans ± 1 σ", \
+       "" u 2:($7 > 0 ? at_other($5 / $7) : NaN):($7 > 0 ? $6 / $7 : NaN) w yerrorbars pt 6 ps 1.2 lw 1.5 lc rgb "#1f4e9c" notitle, \
        "" u 2:($7 > 0 ? $5 / $7 : NaN) w l lw 1 lc rgb "#1f4e9c" notitle
   unset multiplot
   set ytics autofreq
