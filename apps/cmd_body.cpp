@@ -3,6 +3,7 @@
 // DSMC run (--run), or, only when asked, from the labelled Jeans extrapolation beyond the table.
 #include "cli.hpp"
 #include "commands.hpp"
+#include "resumable_run.hpp"
 #include "kinescape/analytic/isentropic.hpp"
 #include "kinescape/bodies/catalogue.hpp"
 #include "kinescape/bodies/escape_table.hpp"
@@ -169,7 +170,8 @@ Rate from_table(const bodies::EscapeTable& table, const std::string& path, const
   return r;
 }
 
-Rate from_run(const ScaledCase& s, const po::variables_map& vm) {
+/// The rate of a fresh (or resumed) DSMC run; none when the run was interrupted (its checkpoint written).
+std::optional<Rate> from_run(const ScaledCase& s, const po::variables_map& vm) {
   dsmc::RunConfig c;
   c.lambda0 = s.lambda0;
   c.kn0 = s.kn0;
@@ -179,7 +181,9 @@ Rate from_run(const ScaledCase& s, const po::variables_map& vm) {
   const std::string out = vm["out"].as<std::string>();
   std::cerr << "kinescape body: DSMC run at lambda0 = " << s.lambda0 << ", Kn0 = " << s.kn0 << " into " << out
             << " (threads " << c.threads << ", target error " << c.target_error << ")\n";
-  const auto record = bodies::run_case(c, out);
+  const int status = run_from_config("kinescape body", c, out);
+  if (status != exit_ok && status != exit_not_steady) return std::nullopt;
+  const auto record = bodies::read_run_json(out);
   Rate r;
   r.phi = record.at("phi_over_phi00").get<double>();
   r.err = r.stat_err = record.at("phi_over_phi00_err").get<double>();
@@ -264,7 +268,15 @@ int run_body(int argc, char** argv) {
       table_path.clear();
     }
   }
-  const Rate rate = vm.count("run") ? from_run(s, vm) : from_table(*table, table_path, s, vm.count("allow-extrapolation") > 0);
+  std::optional<Rate> computed;
+  if (vm.count("run")) {
+    computed = from_run(s, vm);
+    if (!computed) {
+      std::cerr << "kinescape body: the run was interrupted; the same command goes on from its checkpoint\n";
+      return exit_interrupted;
+    }
+  }
+  const Rate rate = computed ? *computed : from_table(*table, table_path, s, vm.count("allow-extrapolation") > 0);
 
   io::Report r("kinescape body " + body.name + ": thermal escape (" + rate.source + ")");
   // Long texts are JSON keys, but notes under the printed table (which aligns on its widest value).

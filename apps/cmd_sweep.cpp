@@ -8,6 +8,7 @@
 // Interrupted sweeps continue where they stopped: finished replicas are reused, checkpointed ones resumed.
 #include "cli.hpp"
 #include "commands.hpp"
+#include "resumable_run.hpp"
 #include "kinescape/error.hpp"
 #include "kinescape/io/replicas.hpp"
 #include "kinescape/io/sweep_cases.hpp"
@@ -78,45 +79,12 @@ class Ranks {
   bool mpi_ = false;
 };
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 /// Runs (or reuses, or resumes) one task; returns the `kinescape run` exit status.
 int run_task(const Task& t) {
-  const fs::path dir(t.dir), stamp = dir / "sweep-args.txt";
-  const std::string want = t.args + "\nengine " + engine_digest + "\n";
-  const bool same = fs::exists(stamp) && read_text(stamp) == want;
-  if (same && fs::exists(dir / "run.json")) {
-    std::cerr << "kinescape sweep: " << t.dir << ": reused (same options and engine)\n";
-    return exit_ok;
-  }
-  std::vector<std::string> words{"run"};
+  std::vector<std::string> args;
   std::istringstream in(t.args);
-  for (std::string w; in >> w;) words.push_back(w);
-  words.insert(words.end(), {"--out", t.dir, "--progress", "never"});
-  if (same && fs::exists(dir / "checkpoint.bin")) {
-    words.push_back("--resume");
-    std::cerr << "kinescape sweep: " << t.dir << ": resumed from its checkpoint\n";
-  } else {
-    std::cerr << "kinescape sweep: " << t.dir << ": computed (" << (fs::exists(stamp) ? "options or engine changed" : "new")
-              << ")\n";
-    fs::create_directories(dir);
-    fs::remove(dir / "checkpoint.bin");
-    fs::remove(dir / "run.json");
-    std::ofstream(stamp) << want;
-  }
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  std::ostringstream quiet;  // `run` names its run.json on stdout; the sweep reports its own outputs
-  auto* saved = std::cout.rdbuf(quiet.rdbuf());
-  const int status = run_run(static_cast<int>(words.size()), argv.data());
-  std::cout.rdbuf(saved);
-  return status;
+  for (std::string w; in >> w;) args.push_back(w);
+  return run_resumable("kinescape sweep", t.dir, args, t.args);
 }
 
 nlohmann::json merge(const std::vector<io::SweepCase>& cases, const std::vector<Task>& tasks, const std::string& profile) {

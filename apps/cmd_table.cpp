@@ -2,6 +2,7 @@
 // (resumable: finished points are reused), add imports existing run directories, show prints it.
 #include "cli.hpp"
 #include "commands.hpp"
+#include "resumable_run.hpp"
 #include "run_options.hpp"
 #include "kinescape/bodies/escape_table.hpp"
 #include "kinescape/error.hpp"
@@ -129,7 +130,12 @@ int build(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     std::string how = "reused";
     if (!bodies::reusable_run(point_dir, c)) {
-      bodies::run_case(c, point_dir);
+      const int status = run_from_config("kinescape table build", c, point_dir);
+      if (status == exit_interrupted || status == exit_bad_input) {
+        std::printf("interrupted: %s keeps the %zu points before this one; build again to resume it\n",
+                    table_path(dir).c_str(), done - 1);
+        return status;
+      }
       how = "computed";
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

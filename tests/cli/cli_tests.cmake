@@ -27,6 +27,12 @@ add_test(NAME cli/crash_resume_loop_is_byte_identical
                  ${CMAKE_CURRENT_BINARY_DIR}/crash_resume_loop)
 set_tests_properties(cli/crash_resume_loop_is_byte_identical PROPERTIES LABELS validation)
 
+# kinescape table build: a point interrupted mid-run resumes from its checkpoint, the same bytes.
+add_test(NAME cli/table_build_resumes_a_point
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/table_resume.sh $<TARGET_FILE:kinescape_cli>
+                 ${CMAKE_CURRENT_BINARY_DIR}/table_resume)
+set_tests_properties(cli/table_build_resumes_a_point PROPERTIES LABELS validation)
+
 # kinescape sweep: the replica merge, reuse, and (with MPI) 2 ranks = serial, byte for byte.
 add_test(NAME cli/sweep_merges_replicas
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/sweep_merge.sh $<TARGET_FILE:kinescape_cli>

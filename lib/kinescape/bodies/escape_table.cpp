@@ -2,9 +2,7 @@
 
 #include "kinescape/analytic/barometric.hpp"
 #include "kinescape/analytic/jeans.hpp"
-#include "kinescape/dsmc/simulation.hpp"
 #include "kinescape/error.hpp"
-#include "kinescape/io/run_output.hpp"
 #include "kinescape/io/text.hpp"
 #include "kinescape/version.hpp"
 
@@ -488,13 +486,6 @@ std::optional<nlohmann::json> reusable_run(const std::string& dir, dsmc::RunConf
     return std::nullopt;
   }
   return run;
-}
-
-nlohmann::ordered_json run_case(const dsmc::RunConfig& config, const std::string& dir) {
-  dsmc::Simulation sim(config);
-  const dsmc::RunSummary s = sim.run();
-  io::write_run_outputs(dir, sim, s);
-  return io::run_record(sim, s);
 }
 
 analytic::Exobase barometric_exobase(double lambda0, double kn0) {

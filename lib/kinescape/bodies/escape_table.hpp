@@ -107,10 +107,6 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
 /// target error; else nothing.
 std::optional<nlohmann::json> reusable_run(const std::string& dir, dsmc::RunConfig config);
 
-/// Runs the DSMC case in-process as `kinescape run` does and writes its outputs (profile.dat, run.json)
-/// into dir; returns the run.json record.
-nlohmann::ordered_json run_case(const dsmc::RunConfig& config, const std::string& dir);
-
 /// Nominal exobase of the isothermal (T0) hydrostatic atmosphere of lambda0, Kn0: the lowest r in
 /// [1, 1000] R0 where l = Kn0/n reaches min(H, r). found = false when it is not reached there.
 analytic::Exobase barometric_exobase(double lambda0, double kn0);
