@@ -131,11 +131,10 @@ int build(int argc, char** argv) {
     std::string how = "reused";
     if (!bodies::reusable_run(point_dir, c)) {
       const int status = run_from_config("kinescape table build", c, point_dir);
-      if (status == exit_interrupted || status == exit_bad_input) {
+      if (status == exit_interrupted)
         std::printf("interrupted: %s keeps the %zu points before this one; build again to resume it\n",
                     table_path(dir).c_str(), done - 1);
-        return status;
-      }
+      if (status != exit_ok && status != exit_not_steady) return status;
       how = "computed";
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
