@@ -128,13 +128,14 @@ struct Rate {
 };
 
 Rate from_table(const bodies::EscapeTable& table, const std::string& path, const ScaledCase& s, bool allow) {
-  const bodies::Grid g = table.grid();
+  const double edge = table.largest_lambda0();
+  double smallest = edge;
+  for (const auto& p : table.points) smallest = std::min(smallest, p.lambda0);
   const std::string where = "(lambda0, Kn0) = (" + format("%.4g", s.lambda0) + ", " + format("%.3g", s.kn0) + ")";
-  if (!g.lambda0.empty() && s.lambda0 > g.lambda0.back() * (1 + 1e-9)) {
+  if (!table.points.empty() && s.lambda0 > edge * (1 + 1e-9)) {
     if (!allow)
       throw InputError("lambda0 = " + format("%.4g", s.lambda0) + " is beyond the escape table " + path +
-                       " (accepted: " + format("%g", g.lambda0.front()) + " <= lambda0 <= " +
-                       format("%g", g.lambda0.back()) + "); give --allow-extrapolation for the labelled Jeans "
+                       " (accepted: " + format("%g", smallest) + " <= lambda0 <= " + format("%g", edge) + "); give --allow-extrapolation for the labelled Jeans "
                        "extrapolation, or --run for a fresh DSMC run at " + where);
     const auto x = bodies::jeans_extrapolation(table, s.lambda0, s.kn0);
     Rate r;

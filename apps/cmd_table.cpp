@@ -229,7 +229,7 @@ int show(int argc, char** argv) {
   for (const auto& p : table.points)
     std::printf("  %8g %10g %12.5g %9.2g %12.5g %8.4g %12.4g %6s %4d %s\n", p.lambda0, p.kn0, p.phi, p.phi_err / p.phi,
                 p.phi_jeans, p.r_exo, p.phi / p.phi_jeans, p.steady ? "yes" : "NO", p.runs,
-                on_grid(p) ? "" : "(off the grid: not interpolated)");
+                on_grid(p) ? "" : "(off the rectangular grid: interpolated in complete cells only)");
   return exit_ok;
 }
 

@@ -177,15 +177,37 @@ TEST_CASE("table.dat round trip keeps every column, NaN (no exobase), sources an
         std::string::npos);
 }
 
-TEST_CASE("a point off the rectangular grid is kept but not interpolated") {
+TEST_CASE("a point off the rectangular grid is interpolated only in the cells it completes") {
   EscapeTable t = synthetic({0, 5}, {1e-3, 1e-2}, [](double l, double) { return -l; });
-  TablePoint extra = t.points.front();
+  TablePoint extra = t.points.front();  // Phi/Phi00 = 1 (not e^-2.5) at lambda0 = 2.5, Kn0 = 1e-3
   extra.lambda0 = 2.5;
   t.points.push_back(extra);
   const Grid g = t.grid();
   CHECK(g.lambda0 == std::vector<double>{0, 5});
   CHECK(g.kn0 == std::vector<double>{1e-3, 1e-2});
-  CHECK(t.interpolate(2.5, 1e-3).phi == doctest::Approx(std::exp(-2.5)).epsilon(1e-12).scale(0));
+  // On its own row it is a node, and it bounds the cells of that row...
+  CHECK(t.interpolate(2.5, 1e-3).phi == doctest::Approx(1.0).epsilon(1e-12).scale(0));
+  CHECK(t.interpolate(3.75, 1e-3).phi == doctest::Approx(std::exp(-0.5 * 5)).epsilon(1e-12).scale(0));
+  // ...but between Kn0 rows the lambda0 = 2.5 column has no second corner: the cell is (0, 5) x (1e-3, 1e-2).
+  CHECK(t.interpolate(2.5, 3e-3).phi == doctest::Approx(std::exp(-2.5)).epsilon(1e-12).scale(0));
+}
+
+TEST_CASE("a table that is not a rectangle interpolates in any complete cell and names a missing corner") {
+  // ln Phi = -l + 0.2 y on lambda0 = 0, 2, 4 x Kn0 = 1e-3, 1e-2, 0.1, without (4, 1e-3) and (0, 0.1).
+  const auto f = [](double l, double y) { return -l + 0.2 * y; };
+  EscapeTable t = synthetic({0, 2, 4}, {1e-3, 1e-2, 0.1}, f);
+  std::erase_if(t.points, [](const TablePoint& p) {
+    return (p.lambda0 == 4 && p.kn0 == 1e-3) || (p.lambda0 == 0 && p.kn0 == 0.1);
+  });
+  CHECK(t.grid().lambda0.size() * t.grid().kn0.size() < t.points.size());  // no rectangle holds them all
+  for (const auto& [l, k] : {std::pair{1.0, 3e-3}, std::pair{3.0, 0.03}, std::pair{1.0, 1e-2}, std::pair{3.0, 1e-2}}) {
+    CAPTURE(l);
+    CAPTURE(k);
+    CHECK(t.interpolate(l, k).phi == doctest::Approx(std::exp(f(l, std::log10(k)))).epsilon(1e-12).scale(0));
+  }
+  const std::string e = error_of([&] { t.interpolate(3, 3e-3); });
+  CHECK(e.find("lies in no complete cell") != std::string::npos);
+  CHECK(e.find("no point at (lambda0, Kn0) = (4, 0.001)") != std::string::npos);
 }
 
 TEST_CASE("runs of one grid point combine by inverse-variance weighting") {
@@ -333,6 +355,13 @@ TEST_CASE("the Jeans extrapolation: labelled, only beyond the table, the collisi
                         .epsilon(1e-3)
                         .scale(0));
   CHECK(deep.edge_kn0 == 1e-3);  // Kn0 below the table: the edge ratio is read at its smallest Kn0
+  // An edge ratio interpolated through 1 between points far from it: the points' departure is the uncertainty.
+  EscapeTable crossing = synthetic({0, 6}, {1e-2, 1}, [](double l, double) { return -l; });
+  for (auto& p : crossing.points)
+    if (p.lambda0 == 6) p.phi_jeans = p.phi / (p.kn0 == 1e-2 ? 1.5 : 0.6);
+  const JeansExtrapolation mid = jeans_extrapolation(crossing, 20, 0.1);
+  CHECK(mid.edge_ratio == doctest::Approx(std::sqrt(1.5 * 0.6)).epsilon(1e-12).scale(0));  // log-midpoint
+  CHECK(mid.err == doctest::Approx(0.5 * mid.phi).epsilon(1e-12).scale(0));
 }
 
 TEST_CASE("regime boundaries are the crossings of the table's own plateau and Jeans-ratio criteria") {

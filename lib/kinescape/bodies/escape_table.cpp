@@ -56,20 +56,11 @@ double optional_number(const nlohmann::json& run, const char* key) {
   return it == run.end() || it->is_null() ? nan : it->get<double>();
 }
 
-/// The cell [axis[lo], axis[hi]] of a sorted axis that holds x (the end cell for x at an end; lo = hi on a
-/// single-valued axis) and x's position t in it.
+/// The cell [axis[lo], axis[hi]] of a sorted axis that holds x (lo = hi at a node) and x's position t in it.
 struct Bracket {
   std::size_t lo, hi;
   double t;  // position in the cell, 0 at lo, 1 at hi
 };
-
-Bracket bracket(const std::vector<double>& axis, double x) {
-  if (axis.size() == 1) return {0, 0, 0.0};
-  auto hi = static_cast<std::size_t>(std::upper_bound(axis.begin(), axis.end(), x) - axis.begin());
-  hi = std::clamp<std::size_t>(hi, 1, axis.size() - 1);
-  const std::size_t lo = hi - 1;
-  return {lo, hi, (x - axis[lo]) / (axis[hi] - axis[lo])};
-}
 
 /// Largest |quadratic correction| to the linear interpolation of f between axis[lo] and axis[hi] at x,
 /// using each neighbour outside the cell as the third node: f[x_k, x_lo, x_hi] (x - x_lo)(x - x_hi).
@@ -288,6 +279,12 @@ const TablePoint* EscapeTable::find(double lambda0, double kn0) const {
   return nullptr;
 }
 
+double EscapeTable::largest_lambda0() const {
+  double largest = -INFINITY;
+  for (const auto& p : points) largest = std::max(largest, p.lambda0);
+  return largest;
+}
+
 void EscapeTable::insert(TablePoint p) {
   for (auto& q : points)
     if (same_value(q.lambda0, p.lambda0) && same_value(q.kn0, p.kn0)) {
@@ -334,23 +331,85 @@ Grid EscapeTable::grid() const {
 Interpolation EscapeTable::interpolate(double lambda0, double kn0) const {
   require_at_least("lambda0", lambda0, 0.0);
   require_positive("kn0", kn0);
-  const Grid g = grid();
-  if (g.lambda0.empty()) throw InputError(name() + ": no rectangular grid of points to interpolate");
+  if (points.empty()) throw InputError(name() + ": no points to interpolate");
+  const auto axis_of = [&](auto value, auto keep) {
+    std::vector<double> axis;
+    for (const auto& p : points)
+      if (keep(p) && std::ranges::none_of(axis, [&](double v) { return same_value(v, value(p)); })) axis.push_back(value(p));
+    std::ranges::sort(axis);
+    return axis;
+  };
+  const auto lambda_of = [](const TablePoint& p) { return p.lambda0; };
+  const auto kn_of = [](const TablePoint& p) { return p.kn0; };
+  const auto every = [](const TablePoint&) { return true; };
+  const std::vector<double> all_lambda = axis_of(lambda_of, every), all_kn = axis_of(kn_of, every);
   const auto outside = [&](const char* quantity, double v, const std::vector<double>& axis) {
     const double lo = axis.front(), hi = axis.back();
     if ((v < lo && !same_value(v, lo)) || (v > hi && !same_value(v, hi)))
       throw InputError(std::string(quantity) + " = " + format("%.4g", v) + " is outside the " + name() +
                        " (accepted: " + range_text(axis, quantity) + ")");
   };
-  outside("lambda0", lambda0, g.lambda0);
-  outside("kn0", kn0, g.kn0);
+  outside("lambda0", lambda0, all_lambda);
+  outside("kn0", kn0, all_kn);
 
-  std::vector<double> log_kn(g.kn0.size());
-  std::ranges::transform(g.kn0, log_kn.begin(), [](double k) { return std::log10(k); });
+  // The cell: a node where x is one (no interpolation along that axis), else the two neighbouring values.
+  struct Edge {
+    double lo, hi, t;
+  };
+  const auto edge_on = [](const std::vector<double>& axis, double x, bool logarithmic) -> std::optional<Edge> {
+    if (axis.empty() || (x < axis.front() && !same_value(x, axis.front())) ||
+        (x > axis.back() && !same_value(x, axis.back())))
+      return std::nullopt;
+    for (double v : axis)
+      if (same_value(v, x)) return Edge{v, v, 0.0};
+    const auto hi = static_cast<std::size_t>(std::upper_bound(axis.begin(), axis.end(), x) - axis.begin());
+    const double a = axis[hi - 1], b = axis[hi];
+    const auto f = [&](double v) { return logarithmic ? std::log10(v) : v; };
+    return Edge{a, b, (f(x) - f(a)) / (f(b) - f(a))};
+  };
+  // The table need not be a rectangle: the cell is bracketed along one axis over every value, then along
+  // the other over the values whose two corners exist (Kn0 first, then lambda0 first).
+  const auto cell_with = [&](bool kn_first) -> std::optional<std::pair<Edge, Edge>> {
+    const auto first = kn_first ? edge_on(all_kn, kn0, true) : edge_on(all_lambda, lambda0, false);
+    if (!first) return std::nullopt;
+    const auto both = [&](const TablePoint& p) {
+      const double other = kn_first ? p.lambda0 : p.kn0;
+      return kn_first ? find(other, first->lo) && find(other, first->hi) : find(first->lo, other) && find(first->hi, other);
+    };
+    const auto second = kn_first ? edge_on(axis_of(lambda_of, both), lambda0, false) : edge_on(axis_of(kn_of, both), kn0, true);
+    if (!second) return std::nullopt;
+    return kn_first ? std::pair{*second, *first} : std::pair{*first, *second};
+  };
+  auto cell = cell_with(true);
+  if (!cell) cell = cell_with(false);
+  if (!cell) {
+    const Edge el = *edge_on(all_lambda, lambda0, false), ek = *edge_on(all_kn, kn0, true);
+    std::vector<std::string> corners;
+    for (double l : {el.lo, el.hi})
+      for (double k : {ek.lo, ek.hi}) {
+        std::string corner = "(";
+        corner.append(format_number(l)).append(", ").append(format_number(k)).append(")");
+        if (!find(l, k) && std::ranges::find(corners, corner) == corners.end()) corners.push_back(std::move(corner));
+      }
+    std::string missing;
+    for (const auto& c : corners) missing.append(missing.empty() ? "" : " and ").append(c);
+    throw InputError("(lambda0, kn0) = (" + format("%.4g", lambda0) + ", " + format("%.3g", kn0) + ") lies in no complete cell of the " +
+                     name() + ": it has no point at (lambda0, Kn0) = " + missing);
+  }
+  const auto [el, ek] = *cell;
+  // The axes of the cell's lines: lambda0 values holding both Kn0 corners, Kn0 values holding both lambda0 ones.
+  const std::vector<double> lambda_axis =
+      axis_of(lambda_of, [&](const TablePoint& p) { return find(p.lambda0, ek.lo) && find(p.lambda0, ek.hi); });
+  const std::vector<double> kn_axis = axis_of(kn_of, [&](const TablePoint& p) { return find(el.lo, p.kn0) && find(el.hi, p.kn0); });
+  const auto index_in = [](const std::vector<double>& axis, double v) {
+    return static_cast<std::size_t>(std::ranges::find_if(axis, [&](double a) { return same_value(a, v); }) - axis.begin());
+  };
+  const Bracket bx{index_in(lambda_axis, el.lo), index_in(lambda_axis, el.hi), el.t};
+  const Bracket by{index_in(kn_axis, ek.lo), index_in(kn_axis, ek.hi), ek.t};
+  std::vector<double> log_kn(kn_axis.size());
+  std::ranges::transform(kn_axis, log_kn.begin(), [](double k) { return std::log10(k); });
   const double y = std::log10(kn0);
-  const Bracket bx = bracket(g.lambda0, std::clamp(lambda0, g.lambda0.front(), g.lambda0.back()));
-  const Bracket by = bracket(log_kn, std::clamp(y, log_kn.front(), log_kn.back()));
-  const auto at = [&](std::size_t i, std::size_t j) -> const TablePoint& { return points[g.index[i][j]]; };
+  const auto at = [&](std::size_t i, std::size_t j) -> const TablePoint& { return *find(lambda_axis[i], kn_axis[j]); };
   const auto log_phi = [&](std::size_t i, std::size_t j) {
     const TablePoint& p = at(i, j);
     if (!(p.phi > 0))
@@ -390,7 +449,7 @@ Interpolation EscapeTable::interpolate(double lambda0, double kn0) const {
   const auto along_kn = [&](std::size_t j) {
     return bx.lo == bx.hi ? log_phi(bx.lo, j) : (1 - bx.t) * log_phi(bx.lo, j) + bx.t * log_phi(bx.hi, j);
   };
-  r.interp_err_lambda0 = r.phi * curvature_error(g.lambda0, bx, lambda0, along_lambda);
+  r.interp_err_lambda0 = r.phi * curvature_error(lambda_axis, bx, lambda0, along_lambda);
   r.interp_err_kn0 = r.phi * curvature_error(log_kn, by, y, along_kn);
   double total = r.stat_err * r.stat_err;
   for (double e : {r.interp_err_lambda0, r.interp_err_kn0})
@@ -503,10 +562,9 @@ analytic::Exobase barometric_exobase(double lambda0, double kn0) {
 }
 
 JeansExtrapolation jeans_extrapolation(const EscapeTable& table, double lambda0, double kn0) {
-  const Grid g = table.grid();
-  if (g.lambda0.empty()) throw InputError("escape table: no rectangular grid of points");
+  if (table.points.empty()) throw InputError("escape table: no points");
   JeansExtrapolation x;
-  x.edge_lambda0 = g.lambda0.back();
+  x.edge_lambda0 = table.largest_lambda0();
   if (!(lambda0 > x.edge_lambda0))
     throw InputError("lambda0 = " + format("%.4g", lambda0) + " is inside the table (Jeans extrapolation is only "
                      "for lambda0 > " + format("%g", x.edge_lambda0) + ")");
@@ -515,16 +573,30 @@ JeansExtrapolation jeans_extrapolation(const EscapeTable& table, double lambda0,
     throw InputError("no Jeans extrapolation at lambda0 = " + format("%.4g", lambda0) + ", Kn0 = " +
                      format("%.3g", kn0) + ": the isothermal atmosphere has " + x.exobase.describe());
   x.phi = analytic::jeans_rate_over_phi00(x.exobase.r, x.exobase.n, x.exobase.T, lambda0);
-  x.edge_kn0 = std::clamp(kn0, g.kn0.front(), g.kn0.back());
+  // The edge ratio is read on the edge row itself, at Kn0 clamped to that row's range. The uncertainty is the
+  // largest departure from Jeans among the edge points it was read between (an interpolated ratio can pass
+  // through 1 between points that are far from it).
+  std::vector<const TablePoint*> row;
+  for (const auto& p : table.points)
+    if (same_value(p.lambda0, x.edge_lambda0)) row.push_back(&p);
+  std::ranges::sort(row, {}, &TablePoint::kn0);
+  x.edge_kn0 = std::clamp(kn0, row.front()->kn0, row.back()->kn0);
   const Interpolation edge = table.interpolate(x.edge_lambda0, x.edge_kn0);
   x.edge_ratio = edge.phi / edge.phi_jeans;
-  x.err = std::isfinite(x.edge_ratio) ? std::abs(x.edge_ratio - 1) * x.phi : x.phi;
+  double departure = std::abs(x.edge_ratio - 1);
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    const bool below = row[i]->kn0 <= x.edge_kn0 && (i + 1 == row.size() || row[i + 1]->kn0 > x.edge_kn0);
+    const bool above = row[i]->kn0 >= x.edge_kn0 && (i == 0 || row[i - 1]->kn0 < x.edge_kn0);
+    if (below || above) departure = std::max(departure, std::abs(row[i]->phi / row[i]->phi_jeans - 1));
+  }
+  x.err = std::isfinite(departure) ? departure * x.phi : x.phi;
   x.warning = "lambda0 = " + format("%.4g", lambda0) + " is beyond the table (largest lambda0 " +
               format("%g", x.edge_lambda0) + "): Jeans EXTRAPOLATION, not a kinetic result: the Jeans rate at the "
               "exobase of an isothermal T0 atmosphere (" + x.exobase.describe() + "); " +
               (std::isfinite(x.edge_ratio)
                    ? "at the table's edge (Kn0 = " + format("%.3g", x.edge_kn0) + ") the kinetic rate was " +
-                         format("%.3g", x.edge_ratio) + " x Jeans, used as the uncertainty"
+                         format("%.3g", x.edge_ratio) + " x Jeans; its largest departure from Jeans there, " +
+                         format("%.2g", departure) + ", is used as the relative uncertainty"
                    : "the table's edge has no Jeans rate, so the uncertainty is taken as 100%");
   return x;
 }

@@ -45,8 +45,8 @@ TablePoint point_from_run(const nlohmann::json& run, const std::string& source);
 /// by its own errors); r_exo and the Jeans rate are averaged with Phi's weights. Needs non-zero errors.
 TablePoint combine(std::span<const TablePoint> runs);
 
-/// Rectangular sub-grid of the table used for interpolation (sorted axes; index[i][j] is the point at
-/// lambda0[i], kn0[j]). Points off it are kept in the file but not interpolated.
+/// Rectangular sub-grid of the table (sorted axes; index[i][j] is the point at lambda0[i], kn0[j]): the rows the
+/// regime boundaries are read along. Interpolation does not need it (it uses any complete cell).
 struct Grid {
   std::vector<double> lambda0, kn0;
   std::vector<std::vector<std::size_t>> index;
@@ -81,14 +81,18 @@ class EscapeTable {
 
   /// The point at (lambda0, Kn0) (relative tolerance 1e-9), or nullptr.
   const TablePoint* find(double lambda0, double kn0) const;
+  /// The largest lambda0 of any point (-inf for an empty table): beyond it only the Jeans extrapolation is offered.
+  double largest_lambda0() const;
   /// Inserts p, replacing a point at the same (lambda0, Kn0).
   void insert(TablePoint p);
 
   /// The rectangular grid: starting from every lambda0 and Kn0 present, the axis value with the largest
   /// fraction of missing points is dropped until none is missing.
   Grid grid() const;
-  /// Bilinear interpolation in (lambda0, log10 Kn0) of ln(Phi/Phi00). Outside the grid (or a corner with
-  /// Phi <= 0) -> InputError naming the value and the grid's range.
+  /// Bilinear interpolation in (lambda0, log10 Kn0) of ln(Phi/Phi00) in the cell of the table's points that holds
+  /// the point: bracketed along Kn0 over every Kn0 present, then along lambda0 over the rows holding both Kn0
+  /// corners (else the other way round), so the table need not be rectangular. Outside the points' range, in no
+  /// complete cell (the missing corners are named), or at a corner with Phi <= 0 -> InputError.
   Interpolation interpolate(double lambda0, double kn0) const;
 
  private:
@@ -114,7 +118,7 @@ analytic::Exobase barometric_exobase(double lambda0, double kn0);
 /// Jeans-based estimate beyond the table's largest lambda0 (only when the caller explicitly allows it).
 struct JeansExtrapolation {
   double phi = 0;            ///< Jeans rate at the barometric exobase / Phi00
-  double err = 0;            ///< |edge_ratio - 1| phi: how far the kinetic rate was from Jeans at the table's edge
+  double err = 0;            ///< phi times the largest |Phi/Phi_Jeans - 1| of the edge points read (and of edge_ratio)
   analytic::Exobase exobase;
   double edge_lambda0 = 0;   ///< the table's largest lambda0
   double edge_kn0 = 0;       ///< Kn0 the edge ratio was read at (clamped to the table)
