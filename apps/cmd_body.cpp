@@ -128,9 +128,7 @@ struct Rate {
 };
 
 Rate from_table(const bodies::EscapeTable& table, const std::string& path, const ScaledCase& s, bool allow) {
-  const double edge = table.largest_lambda0();
-  double smallest = edge;
-  for (const auto& p : table.points) smallest = std::min(smallest, p.lambda0);
+  const auto [smallest, edge] = table.lambda0_range();
   const std::string where = "(lambda0, Kn0) = (" + format("%.4g", s.lambda0) + ", " + format("%.3g", s.kn0) + ")";
   if (!table.points.empty() && s.lambda0 > edge * (1 + 1e-9)) {
     if (!allow)

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <ranges>
 #include <sstream>
 #include <tuple>
 
@@ -279,10 +280,10 @@ const TablePoint* EscapeTable::find(double lambda0, double kn0) const {
   return nullptr;
 }
 
-double EscapeTable::largest_lambda0() const {
-  double largest = -INFINITY;
-  for (const auto& p : points) largest = std::max(largest, p.lambda0);
-  return largest;
+std::pair<double, double> EscapeTable::lambda0_range() const {
+  std::pair<double, double> range{INFINITY, -INFINITY};
+  for (const auto& p : points) range = {std::min(range.first, p.lambda0), std::max(range.second, p.lambda0)};
+  return range;
 }
 
 void EscapeTable::insert(TablePoint p) {
@@ -564,7 +565,7 @@ analytic::Exobase barometric_exobase(double lambda0, double kn0) {
 JeansExtrapolation jeans_extrapolation(const EscapeTable& table, double lambda0, double kn0) {
   if (table.points.empty()) throw InputError("escape table: no points");
   JeansExtrapolation x;
-  x.edge_lambda0 = table.largest_lambda0();
+  x.edge_lambda0 = table.lambda0_range().second;
   if (!(lambda0 > x.edge_lambda0))
     throw InputError("lambda0 = " + format("%.4g", lambda0) + " is inside the table (Jeans extrapolation is only "
                      "for lambda0 > " + format("%g", x.edge_lambda0) + ")");
@@ -583,12 +584,11 @@ JeansExtrapolation jeans_extrapolation(const EscapeTable& table, double lambda0,
   x.edge_kn0 = std::clamp(kn0, row.front()->kn0, row.back()->kn0);
   const Interpolation edge = table.interpolate(x.edge_lambda0, x.edge_kn0);
   x.edge_ratio = edge.phi / edge.phi_jeans;
-  double departure = std::abs(x.edge_ratio - 1);
-  for (std::size_t i = 0; i < row.size(); ++i) {
-    const bool below = row[i]->kn0 <= x.edge_kn0 && (i + 1 == row.size() || row[i + 1]->kn0 > x.edge_kn0);
-    const bool above = row[i]->kn0 >= x.edge_kn0 && (i == 0 || row[i - 1]->kn0 < x.edge_kn0);
-    if (below || above) departure = std::max(departure, std::abs(row[i]->phi / row[i]->phi_jeans - 1));
-  }
+  const auto departure_of = [](const TablePoint* p) { return std::abs(p->phi / p->phi_jeans - 1); };
+  const auto above = std::ranges::find_if(row, [&](const TablePoint* p) { return p->kn0 >= x.edge_kn0; });
+  const auto below = std::ranges::find_if(row | std::views::reverse, [&](const TablePoint* p) { return p->kn0 <= x.edge_kn0; });
+  // NaN first (no Jeans rate at the edge) stays NaN; a corner without one is passed over.
+  const double departure = std::max({std::abs(x.edge_ratio - 1), departure_of(*above), departure_of(*below)});
   x.err = std::isfinite(departure) ? departure * x.phi : x.phi;
   x.warning = "lambda0 = " + format("%.4g", lambda0) + " is beyond the table (largest lambda0 " +
               format("%g", x.edge_lambda0) + "): Jeans EXTRAPOLATION, not a kinetic result: the Jeans rate at the "

@@ -14,6 +14,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace kinescape::bodies {
@@ -81,8 +82,9 @@ class EscapeTable {
 
   /// The point at (lambda0, Kn0) (relative tolerance 1e-9), or nullptr.
   const TablePoint* find(double lambda0, double kn0) const;
-  /// The largest lambda0 of any point (-inf for an empty table): beyond it only the Jeans extrapolation is offered.
-  double largest_lambda0() const;
+  /// The smallest and largest lambda0 of any point ((inf, -inf) for an empty table): beyond the largest only the
+  /// Jeans extrapolation is offered.
+  std::pair<double, double> lambda0_range() const;
   /// Inserts p, replacing a point at the same (lambda0, Kn0).
   void insert(TablePoint p);
 
