@@ -23,6 +23,8 @@ void add_numerics_options(po::options_description& options) {
       ("max-transient", po::value<double>()->default_value(0), "simulated time allowed to reach steady state")
       ("min-transient", po::value<double>()->default_value(0),
        "simulated time (R0/C0) before steadiness may be declared (0: one crossing, 2 + R1 - 1)")
+      ("min-fine-time", po::value<double>()->default_value(0),
+       "simulated time (R0/C0) of full-resolution gas after a coarse warm-up before sampling (0: default, 300)")
       ("initial", po::value<std::string>()->default_value("auto"), "start: auto | empty | barometric")
       ("warmup-split", po::value<int>()->default_value(0),
        "coarse warm-up: split each molecule into N once steady (0: auto, 1: none)");
@@ -43,6 +45,7 @@ void read_numerics_options(const po::variables_map& vm, dsmc::RunConfig& c) {
   c.max_batches = vm["max-batches"].as<int>();
   c.max_transient = vm["max-transient"].as<double>();
   c.min_transient = vm["min-transient"].as<double>();
+  c.min_fine_time = vm["min-fine-time"].as<double>();
   c.initial_state = vm["initial"].as<std::string>();
   c.warmup_split = vm["warmup-split"].as<int>();
 }

@@ -36,3 +36,26 @@ TEST_CASE("batch series: fewer than four batches leave the halves' difference wi
   s.values = {1.0, 1.1, 0.9};
   CHECK_FALSE(std::isfinite(s.half_difference().second));
 }
+
+TEST_CASE("batch series: a correlation spanning many batches widens the error to the blocked one") {
+  // White noise (0.05) on slow plateaus 16 batches long (0.02): lag-1 correlation only ~0.13, as measured with
+  // cell-local steps, yet the plateaus dominate the error of the mean: sqrt(0.05^2 / 512 + 0.02^2 / 32) = 0.0042,
+  // against the AR(1) estimate ~0.0027. Blocks of 16 and 32 batches see the plateaus.
+  boost::random::mt19937 rng(7);
+  boost::random::normal_distribution<double> noise(0.0, 1.0);
+  BatchSeries slow, white;
+  for (int plateau = 0; plateau < 32; ++plateau) {
+    const double level = 0.02 * noise(rng);
+    for (int i = 0; i < 16; ++i) slow.values.push_back(1 + level + 0.05 * noise(rng));
+  }
+  for (int i = 0; i < 512; ++i) white.values.push_back(1 + 0.05 * noise(rng));
+  const double rho = slow.lag1_autocorrelation();
+  double s2 = 0;
+  for (double v : slow.values) s2 += (v - slow.mean()) * (v - slow.mean());
+  const double ar1 = std::sqrt(s2 / 511 / 512) * std::sqrt((1 + rho) / (1 - rho));
+  CHECK(ar1 < 0.8 * 0.0042);  // what the AR(1) factor alone would report
+  CHECK(slow.standard_error() == doctest::Approx(0.0042).epsilon(0.3).scale(0));
+  // Independent batches: the blocked errors scatter around the plain one (0.05 / sqrt(512) = 0.0022), and the
+  // largest of them stays close to it.
+  CHECK(white.standard_error() == doctest::Approx(0.0022).epsilon(0.3).scale(0));
+}

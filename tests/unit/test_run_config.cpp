@@ -16,6 +16,7 @@ struct Case {
   bool collisions = true;
   double min_transient = 0;
   double max_transient = 0;
+  double min_fine_time = 0;
 };
 
 RunConfig resolved(const Case& k) {
@@ -28,6 +29,7 @@ RunConfig resolved(const Case& k) {
   c.collisions = k.collisions;
   c.min_transient = k.min_transient;
   c.max_transient = k.max_transient;
+  c.min_fine_time = k.min_fine_time;
   c.resolve();
   return c;
 }
@@ -74,4 +76,21 @@ TEST_CASE("sampling before slow_fill_time where it applies is named as a known b
   const std::string bias = resolved({.lambda0 = 3, .warmup_split = 15, .min_transient = 100}).known_bias();
   CHECK(bias.find("warmup-split = 15 leaves 2") == 0);
   CHECK(bias.find("; min-transient = 100 R0/C0") != std::string::npos);
+}
+
+TEST_CASE("after a coarse warm-up the full-resolution gas runs fine_settle_time, and less is a known bias") {
+  CHECK(resolved({.lambda0 = 3}).min_fine_time == RunConfig::fine_settle_time);
+  CHECK(resolved({.lambda0 = 10}).min_fine_time == 0);  // no warm-up
+  CHECK(resolved({.lambda0 = 3, .min_fine_time = 10}).known_bias().find("min-fine-time = 10 R0/C0 is below 300") == 0);
+  CHECK(resolved({.lambda0 = 3, .min_fine_time = 400}).known_bias().empty());
+  CHECK(resolved({.lambda0 = 3, .warmup_split = 1, .min_fine_time = 10}).known_bias().empty());  // no warm-up
+}
+
+TEST_CASE("a run.json written before min_fine_time existed reads back with the ~10 R0/C0 it had after its warm-up") {
+  nlohmann::json j = resolved({.lambda0 = 3}).to_json();
+  j.erase("min_fine_time");
+  CHECK(RunConfig::from_json(j).min_fine_time == 10);
+  CHECK_FALSE(RunConfig::from_json(j).known_bias().empty());
+  j["warmup_split"] = 1;
+  CHECK(RunConfig::from_json(j).min_fine_time == 0);
 }

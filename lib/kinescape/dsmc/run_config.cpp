@@ -21,6 +21,11 @@ std::string RunConfig::known_bias() const {
     bias += (bias.empty() ? "" : "; ") + std::string("min-transient = ") + format_number(min_transient) +
             " R0/C0 is below " + format_number(slow_fill_time) + " for a collisional gas with lambda0 > 1.5 and Kn0 < 1: "
             "sampling that early was measured up to 30% low (paper.md, 'Early sampling in slowly filling atmospheres')";
+  if (warmup_split > 1 && min_fine_time < fine_settle_time)
+    bias += (bias.empty() ? "" : "; ") + std::string("min-fine-time = ") + format_number(min_fine_time) +
+            " R0/C0 is below " + format_number(fine_settle_time) + " after a coarse warm-up: the full-resolution gas "
+            "still remembers the coarse state; sampled 10 R0/C0 after the split, lambda0 = 3, Kn0 = 0.01 came out 5.9% "
+            "low (paper.md, 'Long sampling')";
   return bias;
 }
 
@@ -70,6 +75,8 @@ void RunConfig::resolve() {
                        ? std::clamp(static_cast<int>(particles_per_cell / min_warmup_molecules_per_cell), 1, 15)
                        : 1;
   require_between("warmup-split", warmup_split, 1, 64);
+  if (min_fine_time == 0 && warmup_split > 1) min_fine_time = fine_settle_time;
+  require_between("min-fine-time", min_fine_time, 0.0, max_transient);
   if (particles_per_cell / warmup_split < 1)
     throw InputError("warmup-split = " + std::to_string(warmup_split) + " leaves fewer than one molecule per cell at n0 (accepted: <= particles-per-cell = " + format_number(particles_per_cell) + ")");
   if (initial_state == "auto") initial_state = lambda0 >= 3 ? "barometric" : "empty";
@@ -84,16 +91,17 @@ NLOHMANN_JSON_SERIALIZE_ENUM(CollisionModel, {{CollisionModel::hard_sphere, "hs"
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunConfig, lambda0, kn0, r1, collisions, model, omega, alpha,
                                    particles_per_cell, step_factor, cell_factor, subcells, step_levels, batch_time,
                                    min_batches, max_batches, target_error, max_time, min_transient, max_transient,
-                                   vdf_radii, initial_state, warmup_split, seed, threads)
+                                   min_fine_time, vdf_radii, initial_state, warmup_split, seed, threads)
 
 nlohmann::json RunConfig::to_json() const { return *this; }
 
 RunConfig RunConfig::from_json(const nlohmann::json& j) {
-  // Fields added since the first run.json files, at the values those runs had: one global step, and the
-  // default minimum transient.
+  // Fields added since the first run.json files, at the values those runs had: one global step, the default
+  // minimum transient, and sampling as soon as the full-resolution gas passed the tests after a warm-up.
   nlohmann::json with = j;
   if (!with.contains("step_levels")) with["step_levels"] = 1;
   if (!with.contains("min_transient")) with["min_transient"] = 0.0;
+  if (!with.contains("min_fine_time")) with["min_fine_time"] = with.value("warmup_split", 1) > 1 ? 10.0 : 0.0;
   return with.get<RunConfig>();
 }
 

@@ -38,6 +38,8 @@ struct RunConfig {
   double max_transient = 0;        // simulated time allowed to reach steady state; 0 = default
   double min_transient = 0;        // simulated time before steadiness may be declared; 0 = default (2 + R1 - 1,
                                    // at least slow_fill_time where slow_to_settle() and Kn0 < 1)
+  double min_fine_time = 0;        // simulated time the full-resolution gas runs after a coarse warm-up before
+                                   // steadiness may be declared; 0 = default (fine_settle_time where warmup_split > 1)
   std::vector<double> vdf_radii;   // v_par histograms at these radii
   // Start: "empty" (evaporation into vacuum, the paper's start), "barometric" (isothermal hydrostatic gas
   // at T0 below the barometric exobase: bound atmospheres settle far sooner), or "auto" (barometric for
@@ -66,8 +68,15 @@ struct RunConfig {
   /// (R1 = 6, from t = 15) 30% less than from t = 300; lambda0 = 3, Kn0 = 0.1 kept rising up to t ~ 400 (from
   /// t = 146: -6%). paper.md, "Early sampling in slowly filling atmospheres".
   static constexpr double slow_fill_time = 400;
+  /// Least time (R0/C0) of full-resolution gas after a coarse warm-up: the fine gas inherits the coarse state
+  /// (whose Phi wandered 0.090-0.100 between seeds at lambda0 = 3, Kn0 = 0.01, against the settled 0.098) and
+  /// forgets it over a few hundred R0/C0. Sampled from 10 R0/C0 after the split, the standard run there gave 5.9%
+  /// (3.8 sigma) too little; seven of eight runs sampled from ~10 failed the halves test over their first 275
+  /// R0/C0 and restarted ~290 after the split, and sampled stationary from there (paper.md, "Long sampling").
+  static constexpr double fine_settle_time = 300;
   /// Non-empty once resolved where the options are known to bias the result (the drivers print it): a warm-up
-  /// coarser than min_warmup_molecules_per_cell, or a minimum transient below slow_fill_time where it applies.
+  /// coarser than min_warmup_molecules_per_cell, a minimum transient below slow_fill_time where it applies, or
+  /// less than fine_settle_time of full-resolution gas after a warm-up.
   std::string known_bias() const;
 
   /// Fills the derived defaults (r1, batch_time, min_transient, max_transient) and validates every field

@@ -36,6 +36,15 @@ std::pair<std::size_t, std::size_t> chunk(std::size_t n, int parts, int i) {
   return {n * k / p, n * (k + 1) / p};
 }
 
+/// Standard error of the mean of independent values.
+double sample_error(const std::vector<double>& v) {
+  const auto n = static_cast<double>(v.size());
+  const double m = std::accumulate(v.begin(), v.end(), 0.0) / n;
+  double s2 = 0;
+  for (double x : v) s2 += (x - m) * (x - m);
+  return std::sqrt(s2 / (n - 1) / n);
+}
+
 }  // namespace
 
 double BatchSeries::mean() const {
@@ -43,17 +52,27 @@ double BatchSeries::mean() const {
 }
 
 double BatchSeries::standard_error() const {
-  const auto n = static_cast<double>(values.size());
+  const std::size_t n = values.size();
   if (n < 2) return INFINITY;
-  const double m = mean();
-  double s2 = 0;
-  for (double v : values) s2 += (v - m) * (v - m);
   // Batches that remember their predecessor (lag-1 autocorrelation rho > 0: the escape count at R1 lags the
   // source by a transit, and slow fluctuations of the atmosphere span batches) carry less information than
   // independent ones; the AR(1) factor sqrt((1 + rho) / (1 - rho)) restores the error of the mean. rho is
   // capped at 0.9 (its estimate from ten batches is itself uncertain by ~0.3).
   const double rho = std::clamp(lag1_autocorrelation(), 0.0, 0.9);
-  return std::sqrt(s2 / (n - 1) / n) * std::sqrt((1 + rho) / (1 - rho));
+  double error = sample_error(values) * std::sqrt((1 + rho) / (1 - rho));
+  // Correlations longer than one batch (cell-local steps: blocked errors up to twice the AR(1) one, paper.md
+  // "Long sampling") show in the means of longer blocks: the largest blocked error over blocks of 2, 4, 8 ...
+  // batches while at least min_blocks of them remain (fewer make the error itself too uncertain).
+  constexpr std::size_t min_blocks = 12;
+  for (std::size_t block = 2; n / block >= min_blocks; block *= 2) {
+    std::vector<double> means;
+    for (std::size_t b = 0; b + block <= n; b += block)
+      means.push_back(std::accumulate(values.begin() + static_cast<std::ptrdiff_t>(b),
+                                      values.begin() + static_cast<std::ptrdiff_t>(b + block), 0.0) /
+                      static_cast<double>(block));
+    error = std::max(error, sample_error(means));
+  }
+  return error;
 }
 
 std::pair<double, double> BatchSeries::half_difference() const {
@@ -559,7 +578,7 @@ std::function<double(double)> sampled_density(const Profile& p) {
 }  // namespace
 
 void Simulation::end_transient() {
-  transient_steady_ = verdict_.steady && remeshed_;
+  transient_steady_ = verdict_.steady && remeshed_ && warmup_split_ == 1 && fine_gas_settled();
   transient_time_ = time_;
   phase_ = Phase::sampling;
   const std::uint32_t cells = mesh_.cells();
@@ -573,6 +592,10 @@ void Simulation::end_transient() {
   batch_end_times_.clear();
   reset_window();
   if (!transient_steady_) phase_ = Phase::done;
+}
+
+bool Simulation::fine_gas_settled() const {
+  return config_.warmup_split == 1 || time_ - warmup_time_ >= config_.min_fine_time;
 }
 
 void Simulation::split_warmup() {
@@ -612,15 +635,16 @@ bool Simulation::advance_transient() {
   reset_window();
   if (!monitor_.window_complete()) return true;
   verdict_ = monitor_.verdict();
-  if (time_ >= config_.min_transient && verdict_.steady) {
-    if (remeshed_ && warmup_split_ > 1) {
-      split_warmup();
-      return true;
-    }
-    if (remeshed_) {
-      end_transient();
-      return true;
-    }
+  const bool steady = time_ >= config_.min_transient && verdict_.steady;
+  if (steady && remeshed_ && warmup_split_ > 1) {
+    split_warmup();
+    return true;
+  }
+  if (steady && remeshed_ && fine_gas_settled()) {
+    end_transient();
+    return true;
+  }
+  if (steady && !remeshed_) {
     // One re-adaptation of the mesh (and step) to the sampled density, then prove steadiness again.
     const Profile sampled = make_profile(mesh_, last_window_, cell_weight_);
     MeshRules rules;

@@ -37,7 +37,7 @@ struct VelocityHistogram {
 struct BatchSeries {
   std::vector<double> values;
   double mean() const;
-  double standard_error() const;  // of the mean, corrected for lag-1 autocorrelation
+  double standard_error() const;  // of the mean, for lag-1 and longer (blocked) autocorrelation
   double lag1_autocorrelation() const;
   /// The second half's mean minus the first half's, and the combined standard error (a drift test).
   std::pair<double, double> half_difference() const;
@@ -136,6 +136,7 @@ class Simulation {
   void finish_batch();
   bool advance_transient();  // one step; true at a sub-window boundary
   bool advance_sampling();   // one step; true at a batch boundary
+  bool fine_gas_settled() const;  // no coarse warm-up, or min_fine_time of full-resolution gas since its end
   void split_warmup();  // end of the coarse warm-up: every molecule split into warmup_split_
   void end_transient();
   static constexpr int max_sampling_restarts = 4;
