@@ -260,7 +260,9 @@ TEST_CASE("add_runs stores sources relative to the table, combines repeated runs
   c.lambda0 = 2;
   c.kn0 = 0.1;
   write_run(dir / "runs" / "one", fake_run(c, 1.0, 0.1));
-  write_run(dir / "elsewhere" / "two", fake_run(c, 2.0, 0.2));
+  dsmc::RunConfig replica = c;
+  replica.seed = 2;
+  write_run(dir / "elsewhere" / "two", fake_run(replica, 2.0, 0.2));
   EscapeTable t;
   const std::vector<std::string> first{(dir / "runs" / "one").string()};
   add_runs(t, first, dir.string());
@@ -272,6 +274,35 @@ TEST_CASE("add_runs stores sources relative to the table, combines repeated runs
   CHECK(t.points.front().runs == 2);
   CHECK(t.points.front().phi == doctest::Approx(1.2).epsilon(1e-12).scale(0));
   CHECK(lines.front().find("2 runs combined by inverse-variance weighting") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a run that repeats a listed run's trajectory replaces it, and two new twins are refused") {
+  const fs::path dir = scratch("twins");
+  dsmc::RunConfig c;
+  c.lambda0 = 2.5;
+  c.kn0 = 0.01;
+  write_run(dir / "runs" / "old", fake_run(c, 0.24, 0.004));
+  EscapeTable t;
+  add_runs(t, std::vector<std::string>{(dir / "runs" / "old").string()}, dir.string());
+  // The same seed and numerics sampled longer (or by a newer engine): the same history, not a replica.
+  dsmc::RunConfig longer = c;
+  longer.target_error = 0.002;
+  longer.max_batches = 4000;
+  nlohmann::json longer_run = fake_run(longer, 0.25, 0.001);
+  longer_run["config"].erase("step_levels");  // as written before the field existed: read at its value then, 1
+  write_run(dir / "runs" / "longer", longer_run);
+  const auto lines = add_runs(t, std::vector<std::string>{(dir / "runs" / "longer").string()}, dir.string());
+  REQUIRE(t.points.size() == 1);
+  CHECK(t.points.front().sources == std::vector<std::string>{"runs/longer"});
+  CHECK(t.points.front().runs == 1);
+  CHECK(lines.front().find("(replaced runs/old: same seed and numerics as runs/longer)") != std::string::npos);
+  write_run(dir / "runs" / "again", fake_run(c, 0.26, 0.004));
+  write_run(dir / "runs" / "twice", fake_run(c, 0.26, 0.004));
+  const std::vector<std::string> twins{(dir / "runs" / "again").string(), (dir / "runs" / "twice").string()};
+  CHECK_THROWS_WITH_AS(add_runs(t, twins, dir.string()),
+                       doctest::Contains("runs/twice repeats the trajectory of runs/again (same seed and numerics)"),
+                       kinescape::InputError);
   fs::remove_all(dir);
 }
 

@@ -116,6 +116,16 @@ std::string known_bias_of_run(const nlohmann::json& run) {
   return dsmc::RunConfig::from_json(run.at("config")).known_bias();
 }
 
+nlohmann::json trajectory_of_run(const nlohmann::json& run) {
+  // Everything that decides the simulated trajectory; how long it is sampled (and what is histogrammed) does
+  // not, so two runs equal here share their history and are not independent. Read through RunConfig so that a
+  // run.json written before a field existed compares at the value it had.
+  if (!run.contains("config")) return nlohmann::json::object();
+  nlohmann::json c = dsmc::RunConfig::from_json(run.at("config")).to_json();
+  for (const char* control : {"target_error", "min_batches", "max_batches", "max_time", "vdf_radii"}) c.erase(control);
+  return c;
+}
+
 TablePoint point_from_run(const nlohmann::json& run, const std::string& source) {
   try {
     const auto& cfg = run.at("config");
@@ -491,6 +501,8 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
   std::vector<std::string> lines;
   for (const auto& t : touched) {
     std::vector<TablePoint> runs;
+    std::vector<nlohmann::json> trajectories;  // of runs
+    std::vector<std::size_t> listed;           // each kept run's index in t.sources
     std::string dropped;
     for (std::size_t k = 0; k < t.sources.size(); ++k) {
       const std::string& s = t.sources[k];
@@ -503,7 +515,22 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
       }
       TablePoint p = point_from_run(run, dir.string());
       p.sources = {s};
-      runs.push_back(std::move(p));
+      nlohmann::json trajectory = trajectory_of_run(run);
+      const auto twin = std::ranges::find(trajectories, trajectory);
+      if (twin == trajectories.end()) {
+        runs.push_back(std::move(p));
+        trajectories.push_back(std::move(trajectory));
+        listed.push_back(k);
+        continue;
+      }
+      const auto j = static_cast<std::size_t>(twin - trajectories.begin());
+      if (listed[j] >= t.inherited)
+        throw InputError(s + " repeats the trajectory of " + t.sources[listed[j]] +
+                         " (same seed and numerics): not an independent run; give one of them another --seed");
+      // The later run of a twin pair (a rerun by a newer engine, or a longer sampling) replaces the earlier.
+      dropped += " (replaced " + t.sources[listed[j]] + ": same seed and numerics as " + s + ")";
+      runs[j] = std::move(p);
+      listed[j] = k;
     }
     const TablePoint c = combine(runs);
     table.insert(c);
