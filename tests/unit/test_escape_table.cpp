@@ -277,7 +277,7 @@ TEST_CASE("add_runs stores sources relative to the table, combines repeated runs
   fs::remove_all(dir);
 }
 
-TEST_CASE("a run that repeats a listed run's trajectory replaces it, and two new twins are refused") {
+TEST_CASE("of two runs that repeat one history the more precise stays, and two new twins are refused") {
   const fs::path dir = scratch("twins");
   dsmc::RunConfig c;
   c.lambda0 = 2.5;
@@ -285,10 +285,11 @@ TEST_CASE("a run that repeats a listed run's trajectory replaces it, and two new
   write_run(dir / "runs" / "old", fake_run(c, 0.24, 0.004));
   EscapeTable t;
   add_runs(t, std::vector<std::string>{(dir / "runs" / "old").string()}, dir.string());
-  // The same seed and numerics sampled longer (or by a newer engine): the same history, not a replica.
+  // The same seed and numerics sampled longer, or later (or by a newer engine): the same history, not a replica.
   dsmc::RunConfig longer = c;
   longer.target_error = 0.002;
   longer.max_batches = 4000;
+  longer.max_transient = 3000;
   nlohmann::json longer_run = fake_run(longer, 0.25, 0.001);
   longer_run["config"].erase("step_levels");  // as written before the field existed: read at its value then, 1
   write_run(dir / "runs" / "longer", longer_run);
@@ -297,8 +298,20 @@ TEST_CASE("a run that repeats a listed run's trajectory replaces it, and two new
   CHECK(t.points.front().sources == std::vector<std::string>{"runs/longer"});
   CHECK(t.points.front().runs == 1);
   CHECK(lines.front().find("(replaced runs/old: same seed and numerics as runs/longer)") != std::string::npos);
-  write_run(dir / "runs" / "again", fake_run(c, 0.26, 0.004));
-  write_run(dir / "runs" / "twice", fake_run(c, 0.26, 0.004));
+  write_run(dir / "runs" / "shorter", fake_run(c, 0.23, 0.01));  // the same history sampled less: left out
+  const auto kept = add_runs(t, std::vector<std::string>{(dir / "runs" / "shorter").string()}, dir.string());
+  CHECK(t.points.front().sources == std::vector<std::string>{"runs/longer"});
+  CHECK(kept.front().find("(left out runs/shorter: same seed and numerics as runs/longer, sampled less)") !=
+        std::string::npos);
+  // A run.json from before min_transient existed, at lambda0 = 0: its resolved default is what that run used.
+  dsmc::RunConfig outflow;
+  nlohmann::json before = fake_run(outflow, 0.9, 0.01);
+  before["config"].erase("min_transient");
+  CHECK(trajectory_of_run(before) == trajectory_of_run(fake_run(outflow, 0.9, 0.01)));
+  dsmc::RunConfig other = c;  // another history, imported twice under two names
+  other.seed = 5;
+  write_run(dir / "runs" / "again", fake_run(other, 0.26, 0.004));
+  write_run(dir / "runs" / "twice", fake_run(other, 0.26, 0.004));
   const std::vector<std::string> twins{(dir / "runs" / "again").string(), (dir / "runs" / "twice").string()};
   CHECK_THROWS_WITH_AS(add_runs(t, twins, dir.string()),
                        doctest::Contains("runs/twice repeats the trajectory of runs/again (same seed and numerics)"),

@@ -117,12 +117,17 @@ std::string known_bias_of_run(const nlohmann::json& run) {
 }
 
 nlohmann::json trajectory_of_run(const nlohmann::json& run) {
-  // Everything that decides the simulated trajectory; how long it is sampled (and what is histogrammed) does
-  // not, so two runs equal here share their history and are not independent. Read through RunConfig so that a
-  // run.json written before a field existed compares at the value it had.
+  // The physics, the numerics and the seed. The run controls (when sampling may start or must stop, batch length,
+  // target, histograms) decide which stretch of one random history is averaged, so two runs equal here share
+  // (at least the start of) their history and are not independent. Read through RunConfig and resolved, so that
+  // a run.json written before a field existed compares at the value it had.
   if (!run.contains("config")) return nlohmann::json::object();
-  nlohmann::json c = dsmc::RunConfig::from_json(run.at("config")).to_json();
-  for (const char* control : {"target_error", "min_batches", "max_batches", "max_time", "vdf_radii"}) c.erase(control);
+  dsmc::RunConfig config = dsmc::RunConfig::from_json(run.at("config"));
+  config.resolve();
+  nlohmann::json c = config.to_json();
+  for (const char* control : {"target_error", "min_batches", "max_batches", "max_time", "vdf_radii", "batch_time",
+                              "min_transient", "max_transient", "min_fine_time"})
+    c.erase(control);
   return c;
 }
 
@@ -527,10 +532,15 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
       if (listed[j] >= t.inherited)
         throw InputError(s + " repeats the trajectory of " + t.sources[listed[j]] +
                          " (same seed and numerics): not an independent run; give one of them another --seed");
-      // The later run of a twin pair (a rerun by a newer engine, or a longer sampling) replaces the earlier.
-      dropped += " (replaced " + t.sources[listed[j]] + ": same seed and numerics as " + s + ")";
-      runs[j] = std::move(p);
-      listed[j] = k;
+      // Of a twin pair the more precisely sampled run stays (the later one where they are equal: a rerun by a
+      // newer engine); both would count one history twice.
+      if (p.phi_err <= runs[j].phi_err) {
+        dropped += " (replaced " + t.sources[listed[j]] + ": same seed and numerics as " + s + ")";
+        runs[j] = std::move(p);
+        listed[j] = k;
+      } else {
+        dropped += " (left out " + s + ": same seed and numerics as " + t.sources[listed[j]] + ", sampled less)";
+      }
     }
     const TablePoint c = combine(runs);
     table.insert(c);

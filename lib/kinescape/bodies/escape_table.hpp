@@ -37,8 +37,8 @@ nlohmann::json read_run_json(const std::filesystem::path& dir);
 /// Why a run's configuration is known to bias its result (RunConfig::known_bias of its config, so a run made
 /// before the bias was known is judged by today's rules); empty when there is none.
 std::string known_bias_of_run(const nlohmann::json& run);
-/// What decides a run's trajectory (its configuration without the sampling controls): two runs with the same
-/// one repeat each other's history.
+/// What decides a run's random history (its physics, numerics and seed, without the run controls): two runs
+/// with the same one repeat each other's history, at least at its start.
 nlohmann::json trajectory_of_run(const nlohmann::json& run);
 
 /// The point of one run.json; source names it. Refuses runs that are not collisional hard spheres
@@ -106,9 +106,9 @@ class EscapeTable {
 };
 
 /// Adds the runs in run_dirs (each holding run.json) to the table whose file lies in table_dir: the row
-/// of each touched grid point becomes the combination of every run it lists, re-read from disk. A new run that
-/// repeats the trajectory of one the row held (trajectory_of_run) replaces it; two new ones that repeat each
-/// other are an InputError.
+/// of each touched grid point becomes the combination of every run it lists, re-read from disk. Of a new run and
+/// one the row held that repeat one history (trajectory_of_run) the one with the smaller error stays; two new
+/// ones that repeat each other are an InputError.
 /// Returns one line per touched point saying what was done.
 std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::string> run_dirs,
                                   const std::string& table_dir);
