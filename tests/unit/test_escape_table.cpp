@@ -66,6 +66,14 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
+/// A hard-sphere collisional run's configuration at (lambda0, Kn0), the other fields at their defaults.
+dsmc::RunConfig config_at(double lambda0, double kn0) {
+  dsmc::RunConfig c;
+  c.lambda0 = lambda0;
+  c.kn0 = kn0;
+  return c;
+}
+
 /// A run.json as io::run_record writes it (only the keys the table reads), for config c.
 nlohmann::json fake_run(const dsmc::RunConfig& c, double phi, double phi_err, double batches = 20) {
   dsmc::RunConfig resolved = c;
@@ -231,9 +239,7 @@ TEST_CASE("runs of one grid point combine by inverse-variance weighting") {
 }
 
 TEST_CASE("run.json import: hard-sphere collisional runs only, a missing exobase is NaN") {
-  dsmc::RunConfig c;
-  c.lambda0 = 5;
-  c.kn0 = 0.1;
+  dsmc::RunConfig c = config_at(5, 0.1);
   nlohmann::json run = fake_run(c, 0.04, 0.001);
   run["r_exo"] = nullptr;
   run["phi_jeans_over_phi00"] = nullptr;
@@ -256,9 +262,7 @@ TEST_CASE("run.json import: hard-sphere collisional runs only, a missing exobase
 
 TEST_CASE("add_runs stores sources relative to the table, combines repeated runs and never counts one twice") {
   const fs::path dir = scratch("add");
-  dsmc::RunConfig c;
-  c.lambda0 = 2;
-  c.kn0 = 0.1;
+  dsmc::RunConfig c = config_at(2, 0.1);
   write_run(dir / "runs" / "one", fake_run(c, 1.0, 0.1));
   dsmc::RunConfig replica = c;
   replica.seed = 2;
@@ -279,9 +283,7 @@ TEST_CASE("add_runs stores sources relative to the table, combines repeated runs
 
 TEST_CASE("of two runs that repeat one history the more precise stays, and two new twins are refused") {
   const fs::path dir = scratch("twins");
-  dsmc::RunConfig c;
-  c.lambda0 = 2.5;
-  c.kn0 = 0.01;
+  dsmc::RunConfig c = config_at(2.5, 0.01);
   write_run(dir / "runs" / "old", fake_run(c, 0.24, 0.004));
   EscapeTable t;
   add_runs(t, std::vector<std::string>{(dir / "runs" / "old").string()}, dir.string());
@@ -321,9 +323,7 @@ TEST_CASE("of two runs that repeat one history the more precise stays, and two n
 
 TEST_CASE("a run whose bias became known after it entered a row leaves the row when the row is next touched") {
   const fs::path dir = scratch("drop");
-  dsmc::RunConfig c;
-  c.lambda0 = 2.5;
-  c.kn0 = 0.01;
+  dsmc::RunConfig c = config_at(2.5, 0.01);
   nlohmann::json old_run = fake_run(c, 0.22, 0.003);
   write_run(dir / "runs" / "old", old_run);
   EscapeTable t;
@@ -340,9 +340,7 @@ TEST_CASE("a run whose bias became known after it entered a row leaves the row w
 
 TEST_CASE("a finished run is reused only for the same configuration (threads and max-time aside), engine and target") {
   const fs::path dir = scratch("reuse");
-  dsmc::RunConfig c;
-  c.lambda0 = 2;
-  c.kn0 = 0.1;
+  dsmc::RunConfig c = config_at(2, 0.1);
   c.target_error = 0.01;
   dsmc::RunConfig other_threads = c;
   other_threads.threads = 2;
