@@ -54,6 +54,8 @@ TEST_CASE("batch series: a correlation spanning many batches widens the error to
   for (double v : slow.values) s2 += (v - slow.mean()) * (v - slow.mean());
   const double ar1 = std::sqrt(s2 / 511 / 512) * std::sqrt((1 + rho) / (1 - rho));
   CHECK(ar1 < 0.8 * 0.0042);  // what the AR(1) factor alone would report
+  // 30%: an error estimated from 32 blocks is itself uncertain by 1 / sqrt(2 x 31) = 13%, and the largest of the
+  // several block sizes lies above a single one.
   CHECK(slow.standard_error() == doctest::Approx(0.0042).epsilon(0.3).scale(0));
   // Independent batches: the blocked errors scatter around the plain one (0.05 / sqrt(512) = 0.0022), and the
   // largest of them stays close to it.
