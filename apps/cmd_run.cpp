@@ -213,6 +213,13 @@ int run_run(int argc, char** argv) {
   if (s.step_levels_used > 1)
     std::fprintf(stderr, "kinescape run: cell-local steps: %d levels, up to %.4g R0/C0 (weight x %.0f) where the collision "
                  "time allows\n", s.step_levels_used, s.dt_max, s.dt_max / s.dt);
+  if (s.estimator == "probes")
+    std::fprintf(stderr, "kinescape run: escape probes from r = %.4g R0 (l = %.3g H): %.0f crossings x %d probes, %.0f "
+                 "probe escapes, %.3g probe steps; real escapes give Phi/Phi00 = %.6g +- %.2g (probes - real = %.3g +- %.2g)\n",
+                 s.probe_radius, rc.probe_depth, s.probes.launches, rc.escape_probes, s.probes.escapes, s.probes.steps,
+                 s.phi_direct, s.phi_direct_err, s.probe_difference, s.probe_difference_err);
+  else if (!s.probe_note.empty())
+    std::fprintf(stderr, "kinescape run: %s\n", s.probe_note.c_str());
   std::fprintf(stderr,
                "kinescape run: %zu cells; weight %.4g n0 R0^3 per simulated molecule (at the shortest step)\n"
                "kinescape run: %s\n"

@@ -25,6 +25,10 @@ void add_numerics_options(po::options_description& options) {
        "simulated time (R0/C0) before steadiness may be declared (0: one crossing, 2 + R1 - 1)")
       ("min-fine-time", po::value<double>()->default_value(0),
        "simulated time (R0/C0) of full-resolution gas after a coarse warm-up before sampling (0: default, 300)")
+      ("escape-probes", po::value<int>()->default_value(d.escape_probes),
+       "escape probes per upward crossing of the launch radius (0: off; count real escapes only)")
+      ("probe-depth", po::value<double>()->default_value(d.probe_depth),
+       "launch radius of the escape probes: where l = this * scale height")
       ("initial", po::value<std::string>()->default_value("auto"), "start: auto | empty | barometric")
       ("warmup-split", po::value<int>()->default_value(0),
        "coarse warm-up: split each molecule into N once steady (0: auto, 1: none)");
@@ -46,6 +50,8 @@ void read_numerics_options(const po::variables_map& vm, dsmc::RunConfig& c) {
   c.max_transient = vm["max-transient"].as<double>();
   c.min_transient = vm["min-transient"].as<double>();
   c.min_fine_time = vm["min-fine-time"].as<double>();
+  c.escape_probes = vm["escape-probes"].as<int>();
+  c.probe_depth = vm["probe-depth"].as<double>();
   c.initial_state = vm["initial"].as<std::string>();
   c.warmup_split = vm["warmup-split"].as<int>();
 }

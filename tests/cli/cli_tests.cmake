@@ -38,3 +38,9 @@ add_test(NAME cli/sweep_merges_replicas
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/sweep_merge.sh $<TARGET_FILE:kinescape_cli>
                  ${CMAKE_CURRENT_LIST_DIR}/data/sweep_profile.ini ${CMAKE_CURRENT_BINARY_DIR}/sweep_merge)
 set_tests_properties(cli/sweep_merges_replicas PROPERTIES LABELS validation)
+
+# Escape probes: the gas unchanged by them, and a run interrupted while probing resumes to the same bytes.
+add_test(NAME cli/probes_leave_the_gas_and_resume_identically
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/probes_resume.sh $<TARGET_FILE:kinescape_cli>
+                 ${CMAKE_CURRENT_BINARY_DIR}/probes_resume)
+set_tests_properties(cli/probes_leave_the_gas_and_resume_identically PROPERTIES LABELS validation)

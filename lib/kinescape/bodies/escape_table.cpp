@@ -118,7 +118,8 @@ std::string known_bias_of_run(const nlohmann::json& run) {
 
 nlohmann::json trajectory_of_run(const nlohmann::json& run) {
   // The physics, the numerics and the seed. The run controls (when sampling may start or must stop, batch length,
-  // target, histograms) decide which stretch of one random history is averaged, so two runs equal here share
+  // target, histograms) and the escape estimator (probes have random streams of their own and leave the gas's
+  // history as it is) decide which stretch of one random history is averaged, so two runs equal here share
   // (at least the start of) their history and are not independent. Read through RunConfig and resolved, so that
   // a run.json written before a field existed compares at the value it had.
   if (!run.contains("config")) return nlohmann::json::object();
@@ -126,7 +127,7 @@ nlohmann::json trajectory_of_run(const nlohmann::json& run) {
   config.resolve();
   nlohmann::json c = config.to_json();
   for (const char* control : {"target_error", "min_batches", "max_batches", "max_time", "vdf_radii", "batch_time",
-                              "min_transient", "max_transient", "min_fine_time"})
+                              "min_transient", "max_transient", "min_fine_time", "escape_probes", "probe_depth"})
     c.erase(control);
   return c;
 }

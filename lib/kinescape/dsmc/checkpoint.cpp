@@ -15,7 +15,7 @@ namespace kinescape::dsmc {
 
 namespace {
 
-constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '5'};
+constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '6'};
 
 class Writer {
  public:
@@ -163,6 +163,11 @@ void moments(IO& io, Moments& m) {
   io.pod(self.warmup_split_);                                                                        \
   io.pod(self.warmup_time_);                                                                         \
   for (auto& h : self.histograms_) io.vec(h.counts);                                                 \
+  self.probes_.serialize(io);                                                                        \
+  io.pod(self.window_probe_score_);                                                                  \
+  io.pod(self.window_probe_energy_);                                                                 \
+  io.pod(self.probe_tally_);                                                                         \
+  io.vec(self.direct_batches_.values);                                                               \
   self.monitor_.serialize(io);
 
 void Simulation::save(std::ostream& out) const {
@@ -178,7 +183,10 @@ void Simulation::save(std::ostream& out) const {
 void Simulation::load(std::istream& in) {
   char m[sizeof magic];
   in.read(m, sizeof m);
-  if (!in || std::memcmp(m, magic, sizeof magic) != 0) throw InputError("not a kinescape checkpoint (bad magic)");
+  if (!in || std::memcmp(m, magic, 6) != 0) throw InputError("not a kinescape checkpoint (bad magic)");
+  if (std::memcmp(m, magic, sizeof magic) != 0)
+    throw InputError("checkpoint format " + std::string(m + 6, 2) + " is from another kinescape version (this one reads " +
+                     std::string(magic + 6, 2) + "): start the run afresh");
   Reader r(in);
   const auto identity = nlohmann::json::parse(r.text());
   if (identity != resume_identity(config_))

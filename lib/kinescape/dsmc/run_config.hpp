@@ -41,6 +41,11 @@ struct RunConfig {
   double min_fine_time = 0;        // simulated time the full-resolution gas runs after a coarse warm-up before
                                    // steadiness may be declared; 0 = default (fine_settle_time where warmup_split > 1)
   std::vector<double> vdf_radii;   // v_par histograms at these radii
+  // Escape probes (escape_probes.hpp): test molecules launched from every upward crossing of the radius where
+  // the mean free path is probe_depth scale heights, estimating the escape rate with far less variance where
+  // escape is rare. 0 = off (the count of real escapes at R1 is the estimate).
+  int escape_probes = 0;           // probes per crossing
+  double probe_depth = 0.25;       // l / H at the launch radius
   // Start: "empty" (evaporation into vacuum, the paper's start), "barometric" (isothermal hydrostatic gas
   // at T0 below the barometric exobase: bound atmospheres settle far sooner), or "auto" (barometric for
   // lambda0 >= 3, where the gas is bound, else empty).

@@ -102,6 +102,7 @@ Simulation::Simulation(RunConfig config)
   team_ = std::make_unique<ThreadTeam>(config_.threads);
   for (int t = 0; t < config_.threads; ++t) streams_.push_back(make_stream(config_.seed, static_cast<std::uint64_t>(t) + 1));
   source_stream_ = make_stream(config_.seed, 0);
+  probes_ = EscapeProbes(config_.escape_probes, config_.collisions, config_.step_factor, config_.threads, config_.seed);
   build_initial_mesh();
   // Weight: `particles_per_cell` simulated molecules in the first cell at the reference density n0
   // (warmup_split times fewer until the warm-up ends).
@@ -264,6 +265,7 @@ void Simulation::inject() {
     double vt = std::sqrt(v.vt1 * v.vt1 + v.vt2 * v.vt2) * scale;
     const Fate fate = apply_boundaries(r, vr, vt, mesh_.r1(), mover_.gm);
     emitted_ += 1;
+    const bool crossed = probing() && fate != Fate::absorbed && r >= probes_.radius();
     if (fate == Fate::absorbed) {
       absorbed_ += 1;
       continue;
@@ -274,6 +276,7 @@ void Simulation::inject() {
       const double e = vr * vr + vt * vt - 2 * mover_.gm / r;
       escaped_energy_ += e;
       window_energy_ += e;
+      if (crossed) probes_.launches(0).push_back({r, vr, vt, 0});
       continue;
     }
     // A reflection at R1 rescales v_t once more (to the mirrored radius).
@@ -282,6 +285,7 @@ void Simulation::inject() {
     const std::uint32_t c = mesh_.locate(r);
     parts_.push_back(r, vr, v.vt1 * f, v.vt2 * f);
     key_.push_back(sort_key(c, r));
+    if (crossed) probes_.launches(0).push_back({r, vr, v.vt1 * f, v.vt2 * f});
   }
 }
 
@@ -291,14 +295,18 @@ void Simulation::move() {
   std::vector<double> esc(T, 0), esc_energy(T, 0), abs(T, 0);
   const double r1 = mesh_.r1();
   const auto S = static_cast<std::uint32_t>(config_.subcells);
+  const double launch_radius = probing() ? probes_.radius() : INFINITY;  // no launches when not probing
   team_->run([&](int t) {
     const auto [begin, end] = chunk(n, T, t);
     double my_esc = 0, my_esc_energy = 0, my_abs = 0;  // per thread, written back once (no false sharing)
+    auto& launches = probes_.launches(t);
     // Molecule i left the domain (escaped at R1 or absorbed at R0) at (r, vr, vt).
     const auto leaves = [&](std::size_t i, Fate fate, double r, double vr, double vt) {
       if (fate == Fate::escaped) {
         my_esc += 1;
         my_esc_energy += vr * vr + vt * vt - 2 * mover_.gm / r;
+        if (parts_.r[i] < launch_radius && r >= launch_radius)  // crossed r_b and R1 in one step
+          launches.push_back({r, vr, vt, 0});
       } else {
         my_abs += 1;
       }
@@ -336,6 +344,8 @@ void Simulation::move() {
           scale = vt2 > 0 ? vt / std::sqrt(vt2) : 1.0;
           cell = mesh_.locate(r);
         }
+        if (r >= launch_radius && parts_.r[i] < launch_radius)
+          launches.push_back({r, vr, parts_.vt1[i] * scale, parts_.vt2[i] * scale});
         parts_.r[i] = r;
         parts_.vr[i] = vr;
         parts_.vt1[i] *= scale;
@@ -484,21 +494,34 @@ void Simulation::step() {
   inject();
   sort();
   collide_and_sample();
+  if (probing()) trace_probes();
   time_ += dt_;
   window_time_ += dt_;
+}
+
+void Simulation::trace_probes() {
+  const GasSnapshot gas{parts_, offsets_, mesh_, cell_weight_, ntc_, static_cast<std::uint32_t>(config_.subcells)};
+  const ProbeTally step = probes_.trace(gas, collide_, mover_, *team_);
+  window_probe_score_ += step.score;
+  window_probe_energy_ += step.energy;
+  probe_tally_.add(step);
 }
 
 void Simulation::reset_window() {
   window_.reset(mesh_.cells());
   window_escaped_ = 0;
   window_energy_ = 0;
+  window_probe_score_ = 0;
+  window_probe_energy_ = 0;
   window_time_ = 0;
 }
 
 void Simulation::finish_batch() {
   const double phi_unit = weight_ / (source_rate * window_time_);
-  phi_batches_.values.push_back(window_escaped_ * phi_unit);
-  energy_batches_.values.push_back(window_energy_ * phi_unit);
+  const bool probes = probes_.on();
+  phi_batches_.values.push_back((probes ? window_probe_score_ : window_escaped_) * phi_unit);
+  energy_batches_.values.push_back((probes ? window_probe_energy_ : window_energy_) * phi_unit);
+  if (probes) direct_batches_.values.push_back(window_escaped_ * phi_unit);
   batch_end_times_.push_back(time_);
   const Profile batch = make_profile(mesh_, window_, cell_weight_);
   for (std::size_t c = 0; c < batch.size(); ++c) {
@@ -589,7 +612,12 @@ void Simulation::end_transient() {
   flux_batch_sq_.assign(cells, 0);
   phi_batches_.values.clear();
   energy_batches_.values.clear();
+  direct_batches_.values.clear();
   batch_end_times_.clear();
+  // The launch radius from the window that proved the gas steady, once (a restarted sampling keeps it).
+  if (config_.escape_probes > 0 && probes_.radius() == 0)
+    probes_.place(make_profile(mesh_, last_window_, cell_weight_), mesh_, collide_, config_.lambda0, config_.kn0,
+                  config_.probe_depth);
   reset_window();
   if (!transient_steady_) phase_ = Phase::done;
 }
@@ -751,6 +779,21 @@ RunSummary Simulation::summary() {
   }
   s.phi = phi_batches_.mean();
   s.phi_err = phi_batches_.standard_error();
+  if (probes_.on()) {
+    s.estimator = "probes";
+    s.phi_direct = direct_batches_.mean();
+    s.phi_direct_err = direct_batches_.standard_error();
+    BatchSeries difference;
+    for (std::size_t b = 0; b < phi_batches_.values.size(); ++b)
+      difference.values.push_back(phi_batches_.values[b] - direct_batches_.values[b]);
+    s.probe_difference = difference.mean();
+    s.probe_difference_err = difference.standard_error();
+  } else if (config_.escape_probes > 0) {
+    s.probe_note = transient_steady_ ? "no cell below R1 has l >= probe-depth H: escape probes off"
+                                     : "not steady: no sampling, no probes";
+  }
+  s.probe_radius = probes_.radius();
+  s.probes = probe_tally_;
   s.energy_escape = energy_batches_.mean();
   s.energy_escape_err = energy_batches_.standard_error();
   s.batches = nb;

@@ -5,6 +5,7 @@
 // the target error.
 #include "kinescape/dsmc/boundary.hpp"
 #include "kinescape/dsmc/collide_vss.hpp"
+#include "kinescape/dsmc/escape_probes.hpp"
 #include "kinescape/dsmc/kepler_mover.hpp"
 #include "kinescape/dsmc/particles.hpp"
 #include "kinescape/dsmc/random.hpp"
@@ -63,6 +64,15 @@ struct RunSummary {
   int sampling_restarts = 0;                      // samplings discarded because Phi drifted across them
   double flux_max_deviation = 0;                  // max |4 pi r^2 n u / Phi - 1| over the sampled domain
   double wall_seconds = 0;
+  // Escape probes (escape_probes.hpp). With them on, phi and energy_escape are the probes' estimate and
+  // phi_direct the count of real escapes at R1 over the same batches; probe_difference is the mean of the
+  // batches' (probes - direct), with its batch-mean error.
+  std::string estimator = "direct";             // "probes" or "direct"
+  std::string probe_note;                       // why probes were asked for but not used (empty otherwise)
+  double phi_direct = 0, phi_direct_err = 0;
+  double probe_difference = 0, probe_difference_err = 0;
+  double probe_radius = 0;
+  ProbeTally probes;
 };
 
 /// Progress callback: phase, simulated time, molecules in the domain, escapes so far, current
@@ -106,6 +116,8 @@ class Simulation {
   const std::vector<double>& batch_end_times() const { return batch_end_times_; }
   const BatchSeries& phi_batches() const { return phi_batches_; }
   const BatchSeries& energy_batches() const { return energy_batches_; }
+  /// With escape probes: each batch's Phi/Phi00 from the count of real escapes (phi_batches() holds the probes').
+  const BatchSeries& direct_batches() const { return direct_batches_; }
 
  private:
   void step();  // one time step: move, inject, sort, collide and sample
@@ -132,6 +144,8 @@ class Simulation {
     return cell * S + (sub < S ? sub : S - 1);
   }
   void collide_and_sample();
+  bool probing() const { return phase_ == Phase::sampling && probes_.on(); }
+  void trace_probes();
   void reset_window();
   void finish_batch();
   bool advance_transient();  // one step; true at a sub-window boundary
@@ -170,6 +184,11 @@ class Simulation {
   double window_escaped_ = 0, window_energy_ = 0, window_time_ = 0;
   std::vector<double> sep_sum_, sep_count_;
   BatchSeries phi_batches_, energy_batches_;
+  // Escape probes: launched during sampling only; their score per window, total tally and the real count's batches.
+  EscapeProbes probes_;
+  double window_probe_score_ = 0, window_probe_energy_ = 0;
+  ProbeTally probe_tally_;
+  BatchSeries direct_batches_;
   std::vector<double> batch_end_times_;
   std::vector<double> n_batch_sum_, n_batch_sq_, flux_batch_sum_, flux_batch_sq_;
   SteadyStateMonitor monitor_;

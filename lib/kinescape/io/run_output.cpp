@@ -72,6 +72,21 @@ nlohmann::ordered_json run_record(const dsmc::Simulation& sim, const dsmc::RunSu
   j["phi_over_phi00_err"] = s.phi_err;
   j["energy_escape"] = s.energy_escape;
   j["energy_escape_err"] = s.energy_escape_err;
+  j["escape_estimator"] = s.estimator;
+  if (cfg.escape_probes > 0) {
+    j["probe_note"] = s.probe_note;
+    j["probe_radius"] = s.probe_radius;
+    j["phi_direct_over_phi00"] = s.phi_direct;
+    j["phi_direct_over_phi00_err"] = s.phi_direct_err;
+    j["probe_minus_direct"] = s.probe_difference;
+    j["probe_minus_direct_err"] = s.probe_difference_err;
+    j["probe_launches"] = s.probes.launches;
+    j["probe_escapes"] = s.probes.escapes;
+    j["probe_steps"] = s.probes.steps;
+    j["probe_splits"] = s.probes.splits;
+    j["probe_age_roulettes"] = s.probes.aged;
+    j["probe_clamped_collisions"] = s.probes.clamped;
+  }
   const Sampled sp = occupied(sim.profile());
   if (sp.r.size() >= 2) {
     const auto exo = analytic::find_exobase(sp.r, sp.n, sp.T, cfg.lambda0, cfg.kn0);
@@ -156,12 +171,18 @@ void write_run_outputs(const std::string& dir, const dsmc::Simulation& sim, cons
     write_atomically(fs::path(dir) / ("vdf_r" + format("%g", h.radius) + ".dat"), t);
   }
   // The batch series behind Phi's error bar, so a drift across the sampling is there to see.
+  const std::vector<double>& direct = sim.direct_batches().values;  // empty without escape probes
   std::string batches = "# kinescape sampling batches (batch means give Phi's error bar), lambda0 = " +
                         format("%.10g", cfg.lambda0) + ", Kn0 = " + format("%.10g", cfg.kn0) +
-                        "\n# batch t_end_R0C0 phi_Phi00 energy_escape\n";
-  for (std::size_t b = 0; b < sim.batch_end_times().size(); ++b)
+                        "\n# batch t_end_R0C0 phi_Phi00 energy_escape";
+  if (!direct.empty()) batches.append(" phi_direct_Phi00 (phi and energy from escape probes)");
+  batches.append("\n");
+  for (std::size_t b = 0; b < sim.batch_end_times().size(); ++b) {
     batches += std::to_string(b) + " " + format("%.9g", sim.batch_end_times()[b]) + " " +
-               format("%.9g", sim.phi_batches().values[b]) + " " + format("%.9g", sim.energy_batches().values[b]) + "\n";
+               format("%.9g", sim.phi_batches().values[b]) + " " + format("%.9g", sim.energy_batches().values[b]);
+    if (!direct.empty()) batches.append(" ").append(format("%.9g", direct[b]));
+    batches.append("\n");
+  }
   write_atomically(fs::path(dir) / "batches.dat", batches);
   write_atomically(fs::path(dir) / "run.json", run_record(sim, s).dump(2) + "\n");
 }

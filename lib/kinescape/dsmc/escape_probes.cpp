@@ -1,0 +1,236 @@
+#include "kinescape/dsmc/escape_probes.hpp"
+
+#include "kinescape/dsmc/boundary.hpp"
+
+#include <boost/random/binomial_distribution.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace kinescape::dsmc {
+
+namespace {
+
+/// How many of n copies pass a trial of probability p (a Bernoulli draw for one copy).
+std::uint64_t passing(std::uint64_t n, double p, Engine& rng) {
+  if (n == 1) return uniform_open(rng) < p ? 1 : 0;
+  using Binomial = boost::random::binomial_distribution<std::int64_t>;
+  return static_cast<std::uint64_t>(Binomial(static_cast<std::int64_t>(n), std::min(p, 1.0))(rng));
+}
+
+}  // namespace
+
+void ProbeTally::add(const ProbeTally& o) {
+  score += o.score;
+  energy += o.energy;
+  launches += o.launches;
+  escapes += o.escapes;
+  steps += o.steps;
+  splits += o.splits;
+  aged += o.aged;
+  clamped += o.clamped;
+}
+
+EscapeProbes::EscapeProbes(int per_molecule, bool collisions, double step_factor, int threads, std::uint64_t seed)
+    : probe_weight_(per_molecule > 0 ? 1.0 / per_molecule : 0.0),
+      collisions_(collisions),
+      step_factor_(step_factor),
+      launches_(static_cast<std::size_t>(threads)),
+      stacks_(static_cast<std::size_t>(threads)) {
+  // Streams of their own (ids above any gas stream's), so probes never change the gas's random history.
+  for (int t = 0; t < threads; ++t) streams_.push_back(make_stream(seed, 1000 + static_cast<std::uint64_t>(t)));
+}
+
+void EscapeProbes::place(const Profile& profile, const ShellMesh& mesh, const CollideVss& model, double lambda0,
+                         double kn0, double depth) {
+  const std::uint32_t cells = mesh.cells();
+  // l / H in cell c (infinite in an empty cell).
+  const auto knudsen = [&](std::uint32_t c) {
+    const double n = profile.n[c], T = profile.T[c], r = mesh.center(c);
+    const double scale_height = lambda0 > 0 && T > 0 ? T * r * r / lambda0 : r;
+    return n > 0 ? kn0 / n / scale_height : INFINITY;
+  };
+  std::uint32_t launch = 0;
+  while (launch < cells && knudsen(launch) < depth) ++launch;
+  radius_ = launch < cells ? mesh.lo(std::max<std::uint32_t>(launch, 1)) : 0.0;
+  if (radius_ == 0) return;
+  launch = mesh.locate(radius_);
+  mean_sigma_g_.assign(cells, model.mean_sigma_g(1.0));
+  for (std::uint32_t c = 0; c < cells; ++c)
+    if (profile.T[c] > 0) mean_sigma_g_[c] = model.mean_sigma_g(profile.T[c]);
+  // The weight window: 1/per_molecule at the exobase (the first cell from the launch cell on with l >= H, else the last
+  // cell) and above, n / n_exo times that below it, never rising outward.
+  std::uint32_t exobase = launch;
+  while (exobase + 1 < cells && knudsen(exobase) < 1) ++exobase;
+  const double n_exo = profile.n[exobase] > 0 ? profile.n[exobase] : INFINITY;
+  target_.assign(cells, INFINITY);
+  double target = INFINITY;
+  for (std::uint32_t c = launch; c < cells; ++c) {
+    if (profile.n[c] > 0) target = std::min(target, probe_weight_ * std::max(profile.n[c] / n_exo, 1.0));
+    target_[c] = std::isfinite(target) ? target : probe_weight_;
+  }
+}
+
+ProbeTally EscapeProbes::trace(const GasSnapshot& gas, const CollideVss& model, const KeplerMover& mover,
+                               ThreadTeam& team) {
+  std::vector<ProbeTally> part(launches_.size());
+  team.run([&](int t) {
+    const auto k = static_cast<std::size_t>(t);
+    for (const ProbeLaunch& launch : launches_[k])
+      trace_one(launch, gas, model, mover, streams_[k], stacks_[k], part[k]);
+    launches_[k].clear();
+  });
+  ProbeTally total;
+  for (const ProbeTally& p : part) total.add(p);  // in thread order: the same sum for the same threads
+  return total;
+}
+
+bool EscapeProbes::window(Probe& p, std::uint32_t c, Engine& rng, ProbeTally& tally) const {
+  const double target = target_[c];
+  if (p.weight < 0.5 * target) {  // roulette: each copy survives with probability weight / target, at the target
+    p.copies = passing(p.copies, p.weight / target, rng);
+    p.weight = target;
+  } else if (p.weight > 2 * target) {  // split: more copies, each of about the target weight
+    const double factor = std::min(std::floor(p.weight / target), static_cast<double>(max_copies / p.copies));
+    if (factor >= 2) {
+      const auto f = static_cast<std::uint64_t>(factor);
+      tally.splits += static_cast<double>(p.copies * (f - 1));
+      p.copies *= f;
+      p.weight /= factor;
+    }
+  }
+  return p.copies > 0;
+}
+
+void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, const CollideVss& model,
+                             const KeplerMover& mover, Engine& rng, std::vector<Probe>& stack,
+                             ProbeTally& tally) const {
+  const double r1 = gas.mesh.r1();
+  const auto energy2 = [&](double r, double vr, double vt2) { return vr * vr + vt2 - 2 * mover.gm / r; };
+  if (launch.r >= r1) {  // escaped in the very step it crossed r_b
+    tally.launches += 1;
+    tally.score += 1;
+    tally.energy += energy2(launch.r, launch.vr, launch.vt1 * launch.vt1 + launch.vt2 * launch.vt2);
+    tally.escapes += 1;
+    return;
+  }
+  const std::uint32_t S = gas.subcells;
+  const Particles& m = gas.molecules;
+  // Flies p for time h; false if it left (escaped at R1, scored, or fell below r_b).
+  const auto fly = [&](Probe& p, double h) {
+    const double vt2 = p.v1 * p.v1 + p.v2 * p.v2;
+    double scale = mover.advance(p.r, p.vr, vt2, h);
+    if (p.r >= r1) {
+      double vt = std::sqrt(vt2) * scale;
+      const double vt_moved = vt;
+      if (apply_boundaries(p.r, p.vr, vt, r1, mover.gm) == Fate::escaped) {
+        const auto copies = static_cast<double>(p.copies);
+        tally.score += copies * p.weight;
+        tally.energy += copies * p.weight * energy2(p.r, p.vr, vt * vt);
+        tally.escapes += copies;
+        return false;
+      }
+      if (vt_moved > 0) scale *= vt / vt_moved;  // reflected: v_t follows the mirrored radius
+    }
+    p.v1 *= scale;
+    p.v2 *= scale;
+    return p.r >= radius_;  // below the launch radius: done (absorption at R0 included)
+  };
+  // The crossing molecule itself is in the snapshot (at the launch radius exactly): its stand-ins never collide
+  // with it (a molecule has N - 1 partners; counted as one, the parent, which mostly shares the probe's velocity,
+  // would lengthen every probe's first free flight and, with it, its chance to rise: measured +10%).
+  const std::uint32_t parent_cell = gas.mesh.locate(launch.r);
+  std::uint32_t parent = gas.offsets[(parent_cell + 1) * S];  // none
+  for (std::uint32_t i = gas.offsets[parent_cell * S]; i < gas.offsets[(parent_cell + 1) * S]; ++i)
+    if (m.r[i] == launch.r) {
+      parent = i;
+      break;
+    }
+  stack.clear();
+  Probe first{launch.r, launch.vr, launch.vt1, launch.vt2, 1.0, 0.0, 1, 0};
+  if (!window(first, gas.mesh.locate(launch.r), rng, tally)) return;
+  tally.launches += 1;
+  stack.push_back(first);
+  while (!stack.empty()) {
+    Probe p = stack.back();
+    stack.pop_back();
+    // A copy that collided mid-step goes on with the second half of that step.
+    if (p.pending > 0 && !(fly(p, p.pending) && window(p, gas.mesh.locate(p.r), rng, tally))) continue;
+    p.pending = 0;
+    for (;;) {
+      // Strang splitting (half a flight, the collisions at the midpoint, half a flight): second order in dt.
+      // The step crosses at most half a cell, and is step_factor of the probe's collision time at most (its mean
+      // sigma g taken as the gas's at the sampled temperature or, where that is more, as the probe's speed's) and
+      // short enough for the majorant's candidate probability to stay below 1/2 here, so below 1 at the midpoint
+      // (a probability clipped at 1 would collide too little: the probes would escape too often).
+      std::uint32_t c = gas.mesh.locate(p.r);
+      const double speed = std::sqrt(p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2);
+      double dt = 0.5 * (gas.mesh.hi(c) - gas.mesh.lo(c)) / std::max(speed, 0.1);
+      {
+        const std::uint32_t begin = gas.offsets[c * S], end = gas.offsets[(c + 1) * S];
+        if (collisions_ && end > begin) {
+          const double density = (end - begin) * gas.cell_weight[c] / gas.mesh.volume(c);
+          const double bound = std::max(gas.ntc[c].sigma_g_max, model.sigma_g(speed + 3));
+          const double mean = std::max(mean_sigma_g_[c], model.sigma_g(speed));
+          dt = std::min({dt, step_factor_ / (density * mean), 0.5 / (density * bound)});
+        }
+      }
+      tally.steps += 1;
+      if (!fly(p, 0.5 * dt)) break;
+      c = gas.mesh.locate(p.r);
+      const double lo = gas.mesh.lo(c), width = gas.mesh.hi(c) - lo;
+      const std::uint32_t begin = gas.offsets[c * S], end = gas.offsets[(c + 1) * S];
+      const std::uint32_t own = c == parent_cell && parent < end ? 1 : 0;  // the parent, in this cell
+      if (collisions_ && end - begin > own) {
+        // Each copy is a candidate with probability density * bound * dt, and a candidate collides with a partner
+        // from its sub-cell with probability sigma g / bound (thinning); copies that collide go on alone.
+        const double density = (end - begin - own) * gas.cell_weight[c] / gas.mesh.volume(c);
+        const double speed_mid = std::sqrt(p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2);
+        const double bound = std::max(gas.ntc[c].sigma_g_max, model.sigma_g(speed_mid + 3));
+        const double candidate = density * bound * dt;
+        if (candidate > 1) tally.clamped += 1;  // the midpoint's cell far denser than the start's (counted)
+        const std::uint64_t candidates = passing(p.copies, candidate, rng);
+        const auto sub = std::min(S - 1, static_cast<std::uint32_t>(std::max(0.0, (p.r - lo) * S / width)));
+        std::uint32_t from = gas.offsets[c * S + sub], to = gas.offsets[c * S + sub + 1];
+        const auto holds_parent = [&] { return own == 1 && parent >= from && parent < to; };
+        if (to - from <= (holds_parent() ? 1u : 0u)) {  // no partner in the sub-cell: any molecule of the cell
+          from = begin;
+          to = end;
+        }
+        const std::uint32_t skip = holds_parent() ? 1 : 0;
+        std::uint64_t collided = 0;
+        for (std::uint64_t k = 0; k < candidates; ++k) {
+          std::uint32_t j = from + static_cast<std::uint32_t>(uniform_open(rng) * (to - from - skip));
+          if (skip == 1 && j >= parent) ++j;
+          double gr = p.vr - m.vr[j], g1 = p.v1 - m.vt1[j], g2 = p.v2 - m.vt2[j];
+          const double sg = model.sigma_g(std::sqrt(gr * gr + g1 * g1 + g2 * g2));
+          if (sg > bound) tally.clamped += 1;  // sigma g above the majorant (counted)
+          if (uniform_open(rng) * bound >= sg) continue;
+          // The partner keeps its velocity: the gas is not touched.
+          const double cr = 0.5 * (p.vr + m.vr[j]), c1 = 0.5 * (p.v1 + m.vt1[j]), c2 = 0.5 * (p.v2 + m.vt2[j]);
+          model.scatter(gr, g1, g2, rng);
+          Probe q{p.r, cr + 0.5 * gr, c1 + 0.5 * g1, c2 + 0.5 * g2, p.weight, p.age, 1, 0.5 * dt};
+          if (p.copies == ++collided) {  // the last copy: it goes on here
+            q.pending = 0;
+            p = q;
+            collided = 0;
+            break;
+          }
+          stack.push_back(q);
+        }
+        p.copies -= collided;
+      }
+      if (!fly(p, 0.5 * dt)) break;
+      p.age += dt;
+      if (p.age > max_life) {  // each copy survives 1 in 2, with twice the weight
+        tally.aged += 1;
+        p.weight *= 2;
+        p.age = 0;
+        if ((p.copies = passing(p.copies, 0.5, rng)) == 0) break;
+      }
+      if (!window(p, gas.mesh.locate(p.r), rng, tally)) break;
+    }
+  }
+}
+
+}  // namespace kinescape::dsmc

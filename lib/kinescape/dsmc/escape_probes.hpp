@@ -1,0 +1,138 @@
+#pragma once
+// Escape probes: an estimator of the escape rate for bound atmospheres, where escape is rare.
+//
+// Every escaping molecule crosses a launch radius r_b (below the exobase) upward a last time and never again
+// falls below it. So the escape rate is the rate of upward crossings of r_b times the probability P that a
+// molecule crossing there escapes before it is back below r_b. During sampling every such crossing is offered
+// as a probe of weight 1 (one crossing molecule) to the weight window below. Probes are tagged molecules that
+// start from the crossing molecule's state and move through the gas as the step left it (a snapshot, after its
+// collisions), colliding with its molecules at the rate of one more molecule in the cell (partners from the
+// probe's sub-cell, as NTC picks them, never the crossing molecule itself) without changing them, in steps of
+// half a flight, the collisions, half a flight. A probe ends when it falls below r_b (score 0) or leaves
+// through R1 with positive energy (score its weight and energy). The score of a step's crossings is that
+// step's estimate: no lag behind the source, unlike the count of real escapes at R1.
+//
+// Weight window: probes are split where they rise and rouletted where they fall, so that at the exobase
+// (l = H) and above `per_molecule` probes of weight 1/per_molecule stand for each real molecule, and below it
+// the weight grows like the density (a population about even in height up to the exobase, instead of one
+// thinning like the chance of rising there). A probe below half its window's weight survives a roulette with
+// the window's weight, one above twice it is split into copies of that weight. Copies share one record until
+// they collide: each is a collision candidate with the probability of one molecule, and those that collide go
+// on alone, so a copy costs nothing until its history departs from the others'. The window follows height,
+// not energy: escape starts near the exobase, where a collision energizes a molecule that then flies out, and
+// a split after the last collision would only make copies that fly together. A probe older than max_life
+// survives a roulette of 1/2 (weight doubled, age reset). Splitting and roulette keep every expectation.
+//
+// Variance: the count of real escapes is a Bernoulli trial per crossing; the probes follow per_molecule times
+// more of the energizing collisions near the exobase. What no estimator removes is the gas's own fluctuation:
+// the escape rate of the simulated atmosphere wanders with its finite number of molecules (batch
+// autocorrelations of ~0.2 once the probes' own noise is small), and only longer sampling or more molecules
+// average that. The probes never touch the gas or its random streams: a run with probes follows the trajectory
+// of the same run without them (the sampled stretch may differ when the batches' stationarity test decides
+// otherwise), and its real escape count is kept beside the probes' estimate batch by batch, so that their
+// difference tests the method in every run.
+//
+// The snapshot stands for the steady gas: a probe sees one instant's fluctuations along its whole path where a
+// real molecule sees them change as it flies (second order in the fluctuations; four times the molecules per
+// cell changed nothing measurable, paper.md "Escape probes").
+#include "kinescape/dsmc/collide_vss.hpp"
+#include "kinescape/dsmc/kepler_mover.hpp"
+#include "kinescape/dsmc/particles.hpp"
+#include "kinescape/dsmc/random.hpp"
+#include "kinescape/dsmc/sampler.hpp"
+#include "kinescape/dsmc/shell_mesh.hpp"
+#include "kinescape/dsmc/thread_team.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace kinescape::dsmc {
+
+/// The state of a molecule that just crossed the launch radius upward (r >= r1: it escaped in that step).
+struct ProbeLaunch {
+  double r, vr, vt1, vt2;
+};
+
+/// Probe results of one or more steps (escape score and energy in simulated molecules, like real escapes).
+struct ProbeTally {
+  double score = 0, energy = 0;  // sum of escaped probe weights, and of weight x twice the specific energy
+  double launches = 0, escapes = 0, steps = 0;  // crossings traced, probes escaped, probe steps taken
+  double splits = 0;     // probes created by splitting
+  double aged = 0;       // roulettes played on probes older than max_life
+  double clamped = 0;    // collision tests whose probability exceeded 1 (taken as 1: too few collisions)
+  void add(const ProbeTally& o);
+};
+
+/// The sorted gas of a step, read-only: molecules of sub-cell k are [offsets[k], offsets[k + 1]).
+struct GasSnapshot {
+  const Particles& molecules;
+  const std::vector<std::uint32_t>& offsets;
+  const ShellMesh& mesh;
+  const std::vector<double>& cell_weight;  // real molecules per simulated one, per cell
+  const std::vector<NtcState>& ntc;        // per cell: the majorant of sigma g
+  std::uint32_t subcells;
+};
+
+class EscapeProbes {
+ public:
+  /// Age (R0/C0) at which a probe plays a roulette: bound probes rise and fall back within a few R0/C0; only a
+  /// probe put on an orbit that never dips below r_b (a satellite orbit, reached through collisions) lives longer.
+  static constexpr double max_life = 100;
+  static constexpr std::uint64_t max_copies = std::uint64_t{1} << 32;  // identical copies in one record, at most
+
+  EscapeProbes() = default;
+  /// `per_molecule` probes per real molecule at the exobase (0: off); `collisions` as the gas's; `step_factor`
+  /// as the gas's (probe step / its collision time).
+  EscapeProbes(int per_molecule, bool collisions, double step_factor, int threads, std::uint64_t seed);
+
+  /// Places the probes on a sampled profile: the launch radius is the lower edge of the first cell whose mean
+  /// free path reaches `depth` times the scale height T r^2 / lambda0 (r without gravity), at least the first
+  /// cell's upper edge (the source emits there); the weight window follows the profile's density. Leaves the
+  /// probes off (radius 0) if no cell below R1 qualifies.
+  void place(const Profile& profile, const ShellMesh& mesh, const CollideVss& model, double lambda0, double kn0,
+             double depth);
+
+  double radius() const { return radius_; }
+  /// The weight window's weight in cell c (real molecules per probe; infinite below the launch cell).
+  double window_weight(std::uint32_t c) const { return target_[c]; }
+  bool on() const { return probe_weight_ > 0 && radius_ > 0; }
+
+  /// Thread t's crossings of this step (appended during the move, traced and cleared by trace()).
+  std::vector<ProbeLaunch>& launches(int t) { return launches_[static_cast<std::size_t>(t)]; }
+  /// Traces every launch of the step through the gas: thread t its own list with its own stream.
+  ProbeTally trace(const GasSnapshot& gas, const CollideVss& model, const KeplerMover& mover, ThreadTeam& team);
+
+  /// Reads or writes the state a checkpoint keeps (streams, radius, levels) with a checkpoint reader or writer.
+  template <class IO>
+  void serialize(IO& io) {
+    for (auto& e : streams_) io.engine(e);
+    io.pod(radius_);
+    io.vec(target_);
+    io.vec(mean_sigma_g_);
+  }
+
+ private:
+  /// `copies` identical probes of `weight` each (copies made by splitting share a state until they collide:
+  /// one record moves them all); `pending`: the flight left of a step in which this copy collided.
+  struct Probe {
+    double r, vr, v1, v2, weight, age;
+    std::uint64_t copies;
+    double pending;
+  };
+  void trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, const CollideVss& model,
+                 const KeplerMover& mover, Engine& rng, std::vector<Probe>& stack, ProbeTally& tally) const;
+  /// Applies the weight window to probe p in cell c (a roulette or more copies); false if none is left.
+  bool window(Probe& p, std::uint32_t c, Engine& rng, ProbeTally& tally) const;
+
+  double probe_weight_ = 0;  // the weight window at the exobase
+  bool collisions_ = true;
+  double step_factor_ = 1.0 / 3;
+  double radius_ = 0;
+  std::vector<double> target_;        // per cell: the weight window's weight (real molecules per probe)
+  std::vector<double> mean_sigma_g_;  // per cell: <sigma g> of the gas at the sampled temperature
+  std::vector<std::vector<ProbeLaunch>> launches_;
+  std::vector<std::vector<Probe>> stacks_;  // per thread: probes of the launch being traced
+  std::vector<Engine> streams_;
+};
+
+}  // namespace kinescape::dsmc

@@ -1,0 +1,62 @@
+// Escape probes: where they are launched and the weight window they follow (escape_probes.hpp).
+#include "kinescape/dsmc/escape_probes.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+using namespace kinescape::dsmc;
+
+namespace {
+
+constexpr double lambda0 = 10, kn0 = 0.01;
+
+/// A barometric profile at T0 on 60 uniform cells over [1, 4].
+Profile barometric(const ShellMesh& mesh, double scale = 1) {
+  Profile p;
+  for (std::uint32_t c = 0; c < mesh.cells(); ++c) {
+    p.r.push_back(mesh.center(c));
+    p.n.push_back(scale * std::exp(-lambda0 * (1 - 1 / mesh.center(c))));
+    p.T.push_back(1);
+  }
+  return p;
+}
+
+ShellMesh uniform_mesh() {
+  std::vector<double> edges;
+  for (int k = 0; k <= 60; ++k) edges.push_back(1 + 3.0 * k / 60);
+  return ShellMesh(edges);
+}
+
+/// l / H in cell c of the barometric profile.
+double knudsen(const Profile& p, std::uint32_t c) { return kn0 / p.n[c] / (p.r[c] * p.r[c] / lambda0); }
+
+}  // namespace
+
+TEST_CASE("the launch radius is the first cell with l >= depth H and the window weight follows n up to the exobase") {
+  const ShellMesh mesh = uniform_mesh();
+  const Profile p = barometric(mesh);
+  const int per_molecule = 32;
+  EscapeProbes probes(per_molecule, true, 1.0 / 3, 1, 1);
+  probes.place(p, mesh, CollideVss(1 / (std::sqrt(2.0) * kn0)), lambda0, kn0, 0.25);
+  REQUIRE(probes.on());
+  std::uint32_t launch = 0, exobase = 0;
+  while (knudsen(p, launch) < 0.25) ++launch;
+  while (knudsen(p, exobase) < 1) ++exobase;
+  REQUIRE(launch > 1);
+  REQUIRE(exobase > launch + 3);
+  CHECK(probes.radius() == mesh.lo(launch));
+  CHECK(std::isinf(probes.window_weight(launch - 1)));  // below: no probes
+  for (std::uint32_t c = launch; c < mesh.cells(); ++c) {
+    const double expected = (c < exobase ? p.n[c] / p.n[exobase] : 1.0) / per_molecule;
+    CHECK(probes.window_weight(c) == doctest::Approx(expected).epsilon(1e-12).scale(0));
+  }
+}
+
+TEST_CASE("a profile collisional up to R1 leaves the probes off") {
+  const ShellMesh mesh = uniform_mesh();
+  EscapeProbes probes(32, true, 1.0 / 3, 1, 1);
+  probes.place(barometric(mesh, 1e6), mesh, CollideVss(1 / (std::sqrt(2.0) * kn0)), lambda0, kn0, 0.25);
+  CHECK_FALSE(probes.on());
+  CHECK(probes.radius() == 0);
+}
