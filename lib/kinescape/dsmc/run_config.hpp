@@ -81,7 +81,7 @@ struct RunConfig {
   static constexpr double fine_settle_time = 300;
   /// Non-empty once resolved where the options are known to bias the result (the drivers print it): a warm-up
   /// coarser than min_warmup_molecules_per_cell, a minimum transient below slow_fill_time where it applies, or
-  /// less than fine_settle_time of full-resolution gas after a warm-up.
+  /// less than fine_settle_time of full-resolution gas after a warm-up, or escape probes in a collisional gas.
   std::string known_bias() const;
 
   /// Fills the derived defaults (r1, batch_time, min_transient, max_transient) and validates every field
