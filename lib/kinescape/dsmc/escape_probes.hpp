@@ -102,7 +102,7 @@ class EscapeProbes {
   /// Traces every launch of the step through the gas: thread t its own list with its own stream.
   ProbeTally trace(const GasSnapshot& gas, const CollideVss& model, const KeplerMover& mover, ThreadTeam& team);
 
-  /// Reads or writes the state a checkpoint keeps (streams, radius, levels) with a checkpoint reader or writer.
+  /// Reads or writes the state a checkpoint keeps (streams, radius, window, mean sigma g) with its reader or writer.
   template <class IO>
   void serialize(IO& io) {
     for (auto& e : streams_) io.engine(e);
