@@ -37,8 +37,8 @@ TEST_CASE("the launch radius is the first cell with l >= depth H and the window 
   const ShellMesh mesh = uniform_mesh();
   const Profile p = barometric(mesh);
   const int per_molecule = 32;
-  EscapeProbes probes(per_molecule, true, 1.0 / 3, 1, 1);
-  probes.place(p, mesh, CollideVss(1 / (std::sqrt(2.0) * kn0)), lambda0, kn0, 0.25);
+  EscapeProbes probes(per_molecule, true, 1, 1);
+  probes.place(p, mesh, lambda0, kn0, 0.25);
   REQUIRE(probes.on());
   std::uint32_t launch = 0, exobase = 0;
   while (knudsen(p, launch) < 0.25) ++launch;
@@ -55,8 +55,8 @@ TEST_CASE("the launch radius is the first cell with l >= depth H and the window 
 
 TEST_CASE("a profile collisional up to R1 leaves the probes off") {
   const ShellMesh mesh = uniform_mesh();
-  EscapeProbes probes(32, true, 1.0 / 3, 1, 1);
-  probes.place(barometric(mesh, 1e6), mesh, CollideVss(1 / (std::sqrt(2.0) * kn0)), lambda0, kn0, 0.25);
+  EscapeProbes probes(32, true, 1, 1);
+  probes.place(barometric(mesh, 1e6), mesh, lambda0, kn0, 0.25);
   CHECK_FALSE(probes.on());
   CHECK(probes.radius() == 0);
 }

@@ -31,18 +31,16 @@ void ProbeTally::add(const ProbeTally& o) {
   clamped += o.clamped;
 }
 
-EscapeProbes::EscapeProbes(int per_molecule, bool collisions, double step_factor, int threads, std::uint64_t seed)
+EscapeProbes::EscapeProbes(int per_molecule, bool collisions, int threads, std::uint64_t seed)
     : probe_weight_(per_molecule > 0 ? 1.0 / per_molecule : 0.0),
       collisions_(collisions),
-      step_factor_(step_factor),
       launches_(static_cast<std::size_t>(threads)),
       stacks_(static_cast<std::size_t>(threads)) {
   // Streams of their own (ids above any gas stream's), so probes never change the gas's random history.
   for (int t = 0; t < threads; ++t) streams_.push_back(make_stream(seed, 1000 + static_cast<std::uint64_t>(t)));
 }
 
-void EscapeProbes::place(const Profile& profile, const ShellMesh& mesh, const CollideVss& model, double lambda0,
-                         double kn0, double depth) {
+void EscapeProbes::place(const Profile& profile, const ShellMesh& mesh, double lambda0, double kn0, double depth) {
   const std::uint32_t cells = mesh.cells();
   // l / H in cell c (infinite in an empty cell).
   const auto knudsen = [&](std::uint32_t c) {
@@ -55,9 +53,6 @@ void EscapeProbes::place(const Profile& profile, const ShellMesh& mesh, const Co
   radius_ = launch < cells ? mesh.lo(std::max<std::uint32_t>(launch, 1)) : 0.0;
   if (radius_ == 0) return;
   launch = mesh.locate(radius_);
-  mean_sigma_g_.assign(cells, model.mean_sigma_g(1.0));
-  for (std::uint32_t c = 0; c < cells; ++c)
-    if (profile.T[c] > 0) mean_sigma_g_[c] = model.mean_sigma_g(profile.T[c]);
   // The weight window: 1/per_molecule at the exobase (the first cell from the launch cell on with l >= H, else the last
   // cell) and above, n / n_exo times that below it, never rising outward.
   std::uint32_t exobase = launch;
@@ -136,9 +131,9 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     p.v2 *= scale;
     return p.r >= radius_;  // below the launch radius: done (absorption at R0 included)
   };
-  // The crossing molecule itself is in the snapshot (at the launch radius exactly): its stand-ins never collide
-  // with it (a molecule has N - 1 partners; counted as one, the parent, which mostly shares the probe's velocity,
-  // would lengthen every probe's first free flight and, with it, its chance to rise: measured +10%).
+  // The crossing molecule itself is in the snapshot (where the move left it): its stand-ins never collide with it
+  // (a molecule has N - 1 partners; counted as one, the parent, which shares the probe's velocity, would lengthen
+  // every probe's first free flight and, with it, its chance to rise: measured +10%).
   const std::uint32_t parent_cell = gas.mesh.locate(launch.r);
   std::uint32_t parent = gas.offsets[(parent_cell + 1) * S];  // none
   for (std::uint32_t i = gas.offsets[parent_cell * S]; i < gas.offsets[(parent_cell + 1) * S]; ++i)
@@ -146,81 +141,88 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
       parent = i;
       break;
     }
+  // The collisions of one gas step in cell c, as NTC gives them to one molecule more there: each copy is in
+  // Poisson(density * bound * dt) candidate pairs, taken in turn with a partner from its sub-cell, each colliding
+  // with probability sigma g / bound. Copies that collide go on alone; p keeps the others (false: none left).
+  const auto collide = [&](Probe& p, std::uint32_t c, double dt) {
+    const std::uint32_t begin = gas.offsets[c * S], end = gas.offsets[(c + 1) * S];
+    const std::uint32_t own = c == parent_cell && parent < end ? 1 : 0;  // the parent, in this cell
+    if (end - begin <= own) return;
+    const double density = (end - begin - own) * gas.cell_weight[c] / gas.mesh.volume(c);
+    const double speed = std::sqrt(p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2);
+    const double bound = std::max(gas.ntc[c].sigma_g_max, model.sigma_g(speed + 3));
+    const double mean = density * bound * dt;
+    const double none = std::exp(-mean);
+    const std::uint64_t hit = passing(p.copies, 1 - none, rng);  // copies in at least one candidate pair
+    if (hit == 0) return;
+    const double lo = gas.mesh.lo(c), width = gas.mesh.hi(c) - lo;
+    const auto sub = std::min(S - 1, static_cast<std::uint32_t>(std::max(0.0, (p.r - lo) * S / width)));
+    std::uint32_t from = gas.offsets[c * S + sub], to = gas.offsets[c * S + sub + 1];
+    const auto holds_parent = [&] { return own == 1 && parent >= from && parent < to; };
+    if (to - from <= (holds_parent() ? 1u : 0u)) {  // no partner in the sub-cell: any molecule of the cell
+      from = begin;
+      to = end;
+    }
+    const std::uint32_t skip = holds_parent() ? 1 : 0;
+    std::uint64_t left = p.copies;
+    for (std::uint64_t h = 0; h < hit; ++h) {
+      // Candidate pairs of this copy: Poisson(mean) given at least one, by inversion.
+      std::uint64_t pairs = 1;
+      {
+        const double u = none + uniform_open(rng) * (1 - none);
+        double term = none * mean, cdf = none + term;
+        while (cdf < u && term > 0) {
+          term *= mean / static_cast<double>(++pairs);
+          cdf += term;
+        }
+      }
+      Probe q = p;
+      q.copies = 1;
+      bool collided = false;
+      for (std::uint64_t k = 0; k < pairs; ++k) {
+        std::uint32_t j = from + static_cast<std::uint32_t>(uniform_open(rng) * (to - from - skip));
+        if (skip == 1 && j >= parent) ++j;
+        double gr = q.vr - m.vr[j], g1 = q.v1 - m.vt1[j], g2 = q.v2 - m.vt2[j];
+        const double sg = model.sigma_g(std::sqrt(gr * gr + g1 * g1 + g2 * g2));
+        if (sg > bound) tally.clamped += 1;  // sigma g above the majorant (counted)
+        if (uniform_open(rng) * bound >= sg) continue;
+        // The partner keeps its velocity: the gas is not touched.
+        const double cr = 0.5 * (q.vr + m.vr[j]), c1 = 0.5 * (q.v1 + m.vt1[j]), c2 = 0.5 * (q.v2 + m.vt2[j]);
+        model.scatter(gr, g1, g2, rng);
+        q.vr = cr + 0.5 * gr;
+        q.v1 = c1 + 0.5 * g1;
+        q.v2 = c2 + 0.5 * g2;
+        collided = true;
+      }
+      if (!collided) continue;  // no pair collided: still one of p's identical copies
+      if (--left == 0) {        // the last copy: it goes on here
+        p = q;
+        return;
+      }
+      q.collided = true;
+      stack.push_back(q);
+    }
+    p.copies = left;
+  };
   stack.clear();
-  Probe first{launch.r, launch.vr, launch.vt1, launch.vt2, 1.0, 0.0, 1, 0};
-  if (!window(first, gas.mesh.locate(launch.r), rng, tally)) return;
+  Probe first{launch.r, launch.vr, launch.vt1, launch.vt2, 1.0, 0.0, 1, false};
+  if (!window(first, parent_cell, rng, tally)) return;
   tally.launches += 1;
   stack.push_back(first);
   while (!stack.empty()) {
     Probe p = stack.back();
     stack.pop_back();
-    // A copy that collided mid-step goes on with the second half of that step.
-    if (p.pending > 0 && !(fly(p, p.pending) && window(p, gas.mesh.locate(p.r), rng, tally))) continue;
-    p.pending = 0;
+    // The gas's own step, in the gas's order: the collisions where the move left the molecule, then the next move.
+    // A probe is the crossing molecule's double through the same discretization, so that the chance it escapes
+    // is that of a real molecule of the simulation (a finer step of its own gave the probes up to +8% at
+    // lambda0 = 8, Kn0 = 0.03, shrinking only as the gas's own step and cells were refined: paper.md).
     for (;;) {
-      // Strang splitting (half a flight, the collisions at the midpoint, half a flight): second order in dt.
-      // The step crosses at most half a cell, and is step_factor of the probe's collision time at most (its mean
-      // sigma g taken as the gas's at the sampled temperature or, where that is more, as the probe's speed's) and
-      // short enough for the majorant's candidate probability to stay below 1/2 here, so below 1 at the midpoint
-      // (a probability clipped at 1 would collide too little: the probes would escape too often).
-      std::uint32_t c = gas.mesh.locate(p.r);
-      const double speed = std::sqrt(p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2);
-      double dt = 0.5 * (gas.mesh.hi(c) - gas.mesh.lo(c)) / std::max(speed, 0.1);
-      {
-        const std::uint32_t begin = gas.offsets[c * S], end = gas.offsets[(c + 1) * S];
-        if (collisions_ && end > begin) {
-          const double density = (end - begin) * gas.cell_weight[c] / gas.mesh.volume(c);
-          const double bound = std::max(gas.ntc[c].sigma_g_max, model.sigma_g(speed + 3));
-          const double mean = std::max(mean_sigma_g_[c], model.sigma_g(speed));
-          dt = std::min({dt, step_factor_ / (density * mean), 0.5 / (density * bound)});
-        }
-      }
+      const std::uint32_t c = gas.mesh.locate(p.r);
+      const double dt = gas.dt * static_cast<double>(1u << gas.cell_level[c]);
+      if (!p.collided && collisions_) collide(p, c, dt);
+      p.collided = false;
       tally.steps += 1;
-      if (!fly(p, 0.5 * dt)) break;
-      c = gas.mesh.locate(p.r);
-      const double lo = gas.mesh.lo(c), width = gas.mesh.hi(c) - lo;
-      const std::uint32_t begin = gas.offsets[c * S], end = gas.offsets[(c + 1) * S];
-      const std::uint32_t own = c == parent_cell && parent < end ? 1 : 0;  // the parent, in this cell
-      if (collisions_ && end - begin > own) {
-        // Each copy is a candidate with probability density * bound * dt, and a candidate collides with a partner
-        // from its sub-cell with probability sigma g / bound (thinning); copies that collide go on alone.
-        const double density = (end - begin - own) * gas.cell_weight[c] / gas.mesh.volume(c);
-        const double speed_mid = std::sqrt(p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2);
-        const double bound = std::max(gas.ntc[c].sigma_g_max, model.sigma_g(speed_mid + 3));
-        const double candidate = density * bound * dt;
-        if (candidate > 1) tally.clamped += 1;  // the midpoint's cell far denser than the start's (counted)
-        const std::uint64_t candidates = passing(p.copies, candidate, rng);
-        const auto sub = std::min(S - 1, static_cast<std::uint32_t>(std::max(0.0, (p.r - lo) * S / width)));
-        std::uint32_t from = gas.offsets[c * S + sub], to = gas.offsets[c * S + sub + 1];
-        const auto holds_parent = [&] { return own == 1 && parent >= from && parent < to; };
-        if (to - from <= (holds_parent() ? 1u : 0u)) {  // no partner in the sub-cell: any molecule of the cell
-          from = begin;
-          to = end;
-        }
-        const std::uint32_t skip = holds_parent() ? 1 : 0;
-        std::uint64_t collided = 0;
-        for (std::uint64_t k = 0; k < candidates; ++k) {
-          std::uint32_t j = from + static_cast<std::uint32_t>(uniform_open(rng) * (to - from - skip));
-          if (skip == 1 && j >= parent) ++j;
-          double gr = p.vr - m.vr[j], g1 = p.v1 - m.vt1[j], g2 = p.v2 - m.vt2[j];
-          const double sg = model.sigma_g(std::sqrt(gr * gr + g1 * g1 + g2 * g2));
-          if (sg > bound) tally.clamped += 1;  // sigma g above the majorant (counted)
-          if (uniform_open(rng) * bound >= sg) continue;
-          // The partner keeps its velocity: the gas is not touched.
-          const double cr = 0.5 * (p.vr + m.vr[j]), c1 = 0.5 * (p.v1 + m.vt1[j]), c2 = 0.5 * (p.v2 + m.vt2[j]);
-          model.scatter(gr, g1, g2, rng);
-          Probe q{p.r, cr + 0.5 * gr, c1 + 0.5 * g1, c2 + 0.5 * g2, p.weight, p.age, 1, 0.5 * dt};
-          if (p.copies == ++collided) {  // the last copy: it goes on here
-            q.pending = 0;
-            p = q;
-            collided = 0;
-            break;
-          }
-          stack.push_back(q);
-        }
-        p.copies -= collided;
-      }
-      if (!fly(p, 0.5 * dt)) break;
+      if (!fly(p, dt)) break;
       p.age += dt;
       if (p.age > max_life) {  // each copy survives 1 in 2, with twice the weight
         tally.aged += 1;

@@ -7,8 +7,8 @@
 // as a probe of weight 1 (one crossing molecule) to the weight window below. Probes are tagged molecules that
 // start from the crossing molecule's state and move through the gas as the step left it (a snapshot, after its
 // collisions), colliding with its molecules at the rate of one more molecule in the cell (partners from the
-// probe's sub-cell, as NTC picks them, never the crossing molecule itself) without changing them, in steps of
-// half a flight, the collisions, half a flight. A probe ends when it falls below r_b (score 0) or leaves
+// probe's sub-cell, as NTC picks them, never the crossing molecule itself) without changing them, in the gas's
+// own steps: the collisions of a step where the move left the probe, then the move of the next step. A probe ends when it falls below r_b (score 0) or leaves
 // through R1 with positive energy (score its weight and energy). The score of a step's crossings is that
 // step's estimate: no lag behind the source, unlike the count of real escapes at R1.
 //
@@ -71,6 +71,8 @@ struct GasSnapshot {
   const std::vector<double>& cell_weight;  // real molecules per simulated one, per cell
   const std::vector<NtcState>& ntc;        // per cell: the majorant of sigma g
   std::uint32_t subcells;
+  double dt;                                   // the shortest step; cell c steps dt * 2^cell_level[c]
+  const std::vector<std::uint8_t>& cell_level;
 };
 
 class EscapeProbes {
@@ -81,16 +83,14 @@ class EscapeProbes {
   static constexpr std::uint64_t max_copies = std::uint64_t{1} << 32;  // identical copies in one record, at most
 
   EscapeProbes() = default;
-  /// `per_molecule` probes per real molecule at the exobase (0: off); `collisions` as the gas's; `step_factor`
-  /// as the gas's (probe step / its collision time).
-  EscapeProbes(int per_molecule, bool collisions, double step_factor, int threads, std::uint64_t seed);
+  /// `per_molecule` probes per real molecule at the exobase (0: off); `collisions` as the gas's.
+  EscapeProbes(int per_molecule, bool collisions, int threads, std::uint64_t seed);
 
   /// Places the probes on a sampled profile: the launch radius is the lower edge of the first cell whose mean
   /// free path reaches `depth` times the scale height T r^2 / lambda0 (r without gravity), at least the first
   /// cell's upper edge (the source emits there); the weight window follows the profile's density. Leaves the
   /// probes off (radius 0) if no cell below R1 qualifies.
-  void place(const Profile& profile, const ShellMesh& mesh, const CollideVss& model, double lambda0, double kn0,
-             double depth);
+  void place(const Profile& profile, const ShellMesh& mesh, double lambda0, double kn0, double depth);
 
   double radius() const { return radius_; }
   /// The weight window's weight in cell c (real molecules per probe; infinite below the launch cell).
@@ -102,22 +102,21 @@ class EscapeProbes {
   /// Traces every launch of the step through the gas: thread t its own list with its own stream.
   ProbeTally trace(const GasSnapshot& gas, const CollideVss& model, const KeplerMover& mover, ThreadTeam& team);
 
-  /// Reads or writes the state a checkpoint keeps (streams, radius, window, mean sigma g) with its reader or writer.
+  /// Reads or writes the state a checkpoint keeps (streams, radius, window) with its reader or writer.
   template <class IO>
   void serialize(IO& io) {
     for (auto& e : streams_) io.engine(e);
     io.pod(radius_);
     io.vec(target_);
-    io.vec(mean_sigma_g_);
   }
 
  private:
   /// `copies` identical probes of `weight` each (copies made by splitting share a state until they collide:
-  /// one record moves them all); `pending`: the flight left of a step in which this copy collided.
+  /// one record moves them all); `collided`: this step's collisions are done (a copy that left its record).
   struct Probe {
     double r, vr, v1, v2, weight, age;
     std::uint64_t copies;
-    double pending;
+    bool collided;
   };
   void trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, const CollideVss& model,
                  const KeplerMover& mover, Engine& rng, std::vector<Probe>& stack, ProbeTally& tally) const;
@@ -126,10 +125,8 @@ class EscapeProbes {
 
   double probe_weight_ = 0;  // the weight window at the exobase
   bool collisions_ = true;
-  double step_factor_ = 1.0 / 3;
   double radius_ = 0;
   std::vector<double> target_;        // per cell: the weight window's weight (real molecules per probe)
-  std::vector<double> mean_sigma_g_;  // per cell: <sigma g> of the gas at the sampled temperature
   std::vector<std::vector<ProbeLaunch>> launches_;
   std::vector<std::vector<Probe>> stacks_;  // per thread: probes of the launch being traced
   std::vector<Engine> streams_;

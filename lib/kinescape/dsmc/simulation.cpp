@@ -102,7 +102,7 @@ Simulation::Simulation(RunConfig config)
   team_ = std::make_unique<ThreadTeam>(config_.threads);
   for (int t = 0; t < config_.threads; ++t) streams_.push_back(make_stream(config_.seed, static_cast<std::uint64_t>(t) + 1));
   source_stream_ = make_stream(config_.seed, 0);
-  probes_ = EscapeProbes(config_.escape_probes, config_.collisions, config_.step_factor, config_.threads, config_.seed);
+  probes_ = EscapeProbes(config_.escape_probes, config_.collisions, config_.threads, config_.seed);
   build_initial_mesh();
   // Weight: `particles_per_cell` simulated molecules in the first cell at the reference density n0
   // (warmup_split times fewer until the warm-up ends).
@@ -500,7 +500,8 @@ void Simulation::step() {
 }
 
 void Simulation::trace_probes() {
-  const GasSnapshot gas{parts_, offsets_, mesh_, cell_weight_, ntc_, static_cast<std::uint32_t>(config_.subcells)};
+  const GasSnapshot gas{parts_, offsets_, mesh_, cell_weight_, ntc_, static_cast<std::uint32_t>(config_.subcells),
+                        dt_, cell_level_};
   const ProbeTally step = probes_.trace(gas, collide_, mover_, *team_);
   window_probe_score_ += step.score;
   window_probe_energy_ += step.energy;
@@ -616,7 +617,7 @@ void Simulation::end_transient() {
   batch_end_times_.clear();
   // The launch radius from the window that proved the gas steady, once (a restarted sampling keeps it).
   if (config_.escape_probes > 0 && probes_.radius() == 0)
-    probes_.place(make_profile(mesh_, last_window_, cell_weight_), mesh_, collide_, config_.lambda0, config_.kn0,
+    probes_.place(make_profile(mesh_, last_window_, cell_weight_), mesh_, config_.lambda0, config_.kn0,
                   config_.probe_depth);
   reset_window();
   if (!transient_steady_) phase_ = Phase::done;
