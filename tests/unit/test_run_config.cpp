@@ -17,7 +17,6 @@ struct Case {
   double min_transient = 0;
   double max_transient = 0;
   double min_fine_time = 0;
-  int escape_probes = 0;
 };
 
 RunConfig resolved(const Case& k) {
@@ -31,7 +30,6 @@ RunConfig resolved(const Case& k) {
   c.min_transient = k.min_transient;
   c.max_transient = k.max_transient;
   c.min_fine_time = k.min_fine_time;
-  c.escape_probes = k.escape_probes;
   c.resolve();
   return c;
 }
@@ -97,7 +95,3 @@ TEST_CASE("a run.json written before min_fine_time existed reads back with the ~
   CHECK(RunConfig::from_json(j).min_fine_time == 0);
 }
 
-TEST_CASE("escape probes in a collisional gas are a known bias, in free molecular flow they are not") {
-  CHECK(resolved({.lambda0 = 8, .escape_probes = 32}).known_bias().find("escape-probes = 32") == 0);
-  CHECK(resolved({.lambda0 = 8, .collisions = false, .escape_probes = 32}).known_bias().empty());
-}

@@ -1,6 +1,7 @@
 // Escape probes in free molecular flow, where the escape rate is known: a probe escapes exactly when its crossing
-// molecule is unbound, so this tests the launches, the scoring and the batch bookkeeping (the collisional
-// comparison against the real escape count is in paper.md, "Escape probes").
+// molecule is unbound, so this tests the launches, the scoring and the batch bookkeeping. In a bound collisional
+// atmosphere the probes must reproduce the real escape count of the same gas (more cases in paper.md, "Escape
+// probes").
 #include "kinescape/dsmc/simulation.hpp"
 
 #include <doctest/doctest.h>
@@ -35,4 +36,34 @@ TEST_CASE("in free molecular flow the probes' Phi/Phi00 is (1 + lambda0) exp(-la
     CHECK(std::abs(s.probe_difference) < 3 * s.probe_difference_err);
     CHECK(s.probes.clamped == 0);
   }
+}
+
+TEST_CASE("in a bound collisional atmosphere the probes agree with the real escape count of the same gas") {
+  // lambda0 = 8, Kn0 = 0.03: launched at l = H / 4, escape about 5e-3 Phi00. Two seeds combined resolve about 4%
+  // (measured: -1.1 +- 3.8%), so a bias above ~11% fails; probes stepping finer than the gas read 7.8 +- 2.0% high
+  // here (8 seeds, paper.md), which this test alone would not catch reliably.
+  dsmc::RunConfig c;
+  c.lambda0 = 8;
+  c.kn0 = 0.03;
+  c.r1 = 6;
+  c.target_error = 1e-4;
+  c.min_batches = c.max_batches = 200;
+  c.escape_probes = 32;
+  c.threads = 2;
+  double difference = 0, variance = 0, real = 0;
+  for (std::uint64_t seed : {1, 2}) {
+    c.seed = seed;
+    dsmc::Simulation sim(c);
+    const auto s = sim.run();
+    REQUIRE(s.estimator == "probes");
+    MESSAGE("seed ", seed, ": probes ", s.phi, " +- ", s.phi_err, ", real escapes ", s.phi_direct, " +- ",
+            s.phi_direct_err, ", probes - real ", s.probe_difference, " +- ", s.probe_difference_err, "; escapes: probes ",
+            s.probes.escapes, ", molecules (transient included) ", s.n_escaped);
+    CHECK(s.probes.escapes > 4 * s.n_escaped);  // the probes follow many more escapes than the gas makes
+    difference += s.probe_difference / 2;
+    variance += s.probe_difference_err * s.probe_difference_err / 4;
+    real += s.phi_direct / 2;
+  }
+  MESSAGE("two seeds: probes - real = ", difference / real, " +- ", std::sqrt(variance) / real, " of the real count");
+  CHECK(std::abs(difference) < 3 * std::sqrt(variance));  // batch-by-batch differences, 200 batches per seed
 }

@@ -111,7 +111,8 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
   }
   const std::uint32_t S = gas.subcells;
   const Particles& m = gas.molecules;
-  // Flies p for time h; false if it left (escaped at R1, scored, or fell below r_b).
+  // Flies p for time h: it stays, escaped at R1 (scored) or fell below r_b (absorption at R0 included).
+  enum class Flight { stays, escaped, fell };
   const auto fly = [&](Probe& p, double h) {
     const double vt2 = p.v1 * p.v1 + p.v2 * p.v2;
     double scale = mover.advance(p.r, p.vr, vt2, h);
@@ -123,14 +124,15 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
         tally.score += copies * p.weight;
         tally.energy += copies * p.weight * energy2(p.r, p.vr, vt * vt);
         tally.escapes += copies;
-        return false;
+        return Flight::escaped;
       }
       if (vt_moved > 0) scale *= vt / vt_moved;  // reflected: v_t follows the mirrored radius
     }
     p.v1 *= scale;
     p.v2 *= scale;
-    return p.r >= radius_;  // below the launch radius: done (absorption at R0 included)
+    return p.r >= radius_ ? Flight::stays : Flight::fell;
   };
+  const auto level_at = [&](double r) { return gas.cell_level[gas.mesh.locate(std::max(r, 1.0))]; };
   // The crossing molecule itself is in the snapshot (where the move left it): its stand-ins never collide with it
   // (a molecule has N - 1 partners; counted as one, the parent, which shares the probe's velocity, would lengthen
   // every probe's first free flight and, with it, its chance to rise: measured +10%).
@@ -218,11 +220,23 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     // lambda0 = 8, Kn0 = 0.03, shrinking only as the gas's own step and cells were refined: paper.md).
     for (;;) {
       const std::uint32_t c = gas.mesh.locate(p.r);
-      const double dt = gas.dt * static_cast<double>(1u << gas.cell_level[c]);
-      if (!p.collided && collisions_) collide(p, c, dt);
+      int level = gas.cell_level[c];
+      if (!p.collided && collisions_) collide(p, c, gas.dt * static_cast<double>(1u << level));
       p.collided = false;
-      tally.steps += 1;
-      if (!fly(p, dt)) break;
+      // A flight that ends in a cell of a shorter step is flown again in that step, as the gas does at a level
+      // boundary (cell-local steps only).
+      const Probe start = p;
+      double dt;
+      Flight flight;
+      for (;;) {
+        dt = gas.dt * static_cast<double>(1u << level);
+        tally.steps += 1;
+        flight = fly(p, dt);
+        if (flight == Flight::escaped || level_at(p.r) >= level) break;
+        level = level_at(p.r);
+        p = start;
+      }
+      if (flight != Flight::stays) break;
       p.age += dt;
       if (p.age > max_life) {  // each copy survives 1 in 2, with twice the weight
         tally.aged += 1;

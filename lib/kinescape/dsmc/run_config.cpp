@@ -26,10 +26,6 @@ std::string RunConfig::known_bias() const {
             " R0/C0 is below " + format_number(fine_settle_time) + " after a coarse warm-up: the full-resolution gas "
             "still remembers the coarse state; sampled 10 R0/C0 after the split, lambda0 = 3, Kn0 = 0.01 came out 5.9% "
             "low (paper.md, 'Long sampling')";
-  if (escape_probes > 0 && collisions)
-    bias += (bias.empty() ? "" : "; ") + std::string("escape-probes = ") + std::to_string(escape_probes) +
-            ": the probes' escape rate was measured 7-13% above the real escape count of the same gas at lambda0 = 8, "
-            "Kn0 = 0.03 (paper.md, 'Escape probes'; experimental, the cause not yet found)";
   return bias;
 }
 
