@@ -10,6 +10,22 @@
 
 using namespace kinescape;
 
+namespace {
+
+/// Runs c with `seed` and prints both estimates and their batch-by-batch difference.
+dsmc::RunSummary run_with_probes(dsmc::RunConfig c, std::uint64_t seed) {
+  c.seed = seed;
+  dsmc::Simulation sim(c);
+  const auto s = sim.run();
+  REQUIRE(s.estimator == "probes");
+  MESSAGE("seed ", seed, ": probes ", s.phi, " +- ", s.phi_err, ", real escapes ", s.phi_direct, " +- ",
+          s.phi_direct_err, ", probes - real ", s.probe_difference, " +- ", s.probe_difference_err, "; escapes: probes ",
+          s.probes.escapes, ", molecules (transient included) ", s.n_escaped);
+  return s;
+}
+
+}  // namespace
+
 TEST_CASE("in free molecular flow the probes' Phi/Phi00 is (1 + lambda0) exp(-lambda0) and the real count's") {
   dsmc::RunConfig c;
   c.lambda0 = 5;
@@ -23,14 +39,9 @@ TEST_CASE("in free molecular flow the probes' Phi/Phi00 is (1 + lambda0) exp(-la
   c.probe_depth = 1e-9;  // launched at the first cell's top: every molecule leaving the source layer
   c.threads = 2;
   const double expected = (1 + c.lambda0) * std::exp(-c.lambda0);
+  MESSAGE("exact ", expected);
   for (std::uint64_t seed : {1, 2}) {
-    c.seed = seed;
-    dsmc::Simulation sim(c);
-    const auto s = sim.run();
-    REQUIRE(s.estimator == "probes");
-    MESSAGE("seed ", seed, ": probes ", s.phi, " +- ", s.phi_err, ", real escapes ", s.phi_direct, " +- ",
-            s.phi_direct_err, ", probes - real ", s.probe_difference, " +- ", s.probe_difference_err, "; exact ",
-            expected);
+    const auto s = run_with_probes(c, seed);
     CHECK(std::abs(s.phi - expected) < 3 * s.phi_err);  // batch-mean errors, 100 batches
     // The batch-by-batch difference with its own error (the two estimates share the gas's fluctuations).
     CHECK(std::abs(s.probe_difference) < 3 * s.probe_difference_err);
@@ -52,13 +63,7 @@ TEST_CASE("in a bound collisional atmosphere the probes agree with the real esca
   c.threads = 2;
   double difference = 0, variance = 0, real = 0;
   for (std::uint64_t seed : {1, 2}) {
-    c.seed = seed;
-    dsmc::Simulation sim(c);
-    const auto s = sim.run();
-    REQUIRE(s.estimator == "probes");
-    MESSAGE("seed ", seed, ": probes ", s.phi, " +- ", s.phi_err, ", real escapes ", s.phi_direct, " +- ",
-            s.phi_direct_err, ", probes - real ", s.probe_difference, " +- ", s.probe_difference_err, "; escapes: probes ",
-            s.probes.escapes, ", molecules (transient included) ", s.n_escaped);
+    const auto s = run_with_probes(c, seed);
     CHECK(s.probes.escapes > 4 * s.n_escaped);  // the probes follow many more escapes than the gas makes
     difference += s.probe_difference / 2;
     variance += s.probe_difference_err * s.probe_difference_err / 4;
