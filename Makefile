@@ -71,8 +71,9 @@ figures: $(FIGURES)
 table: cli
 	BUILD=$(BUILD) JOBS=$(JOBS) scripts/escape-table
 
-# Refresh the generated tables of paper.md from the figure outputs (never runs a simulation).
+# Refresh the generated tables of paper.md from the figure outputs (never runs a simulation); BLOCKS=bench,timing
+# refreshes only those kinds of block.
 paper:
-	scripts/paper
+	scripts/paper paper.md $(BLOCKS)
 
 validate: $(FIGURES:%=%-check)
