@@ -51,7 +51,7 @@ TEST_CASE("in free molecular flow the probes' Phi/Phi00 is (1 + lambda0) exp(-la
 
 TEST_CASE("in a bound collisional atmosphere the probes agree with the real escape count of the same gas") {
   // lambda0 = 8, Kn0 = 0.03: launched at l = H / 4, escape about 5e-3 Phi00. Two seeds combined resolve about 4%
-  // (measured: -1.1 +- 3.8%), so a bias above ~11% fails; probes stepping finer than the gas read 7.8 +- 2.0% high
+  // (measured: -2.5 +- 3.6%), so a bias above ~11% fails; probes stepping finer than the gas read 7.8 +- 2.0% high
   // here (8 seeds, paper.md), which this test alone would not catch reliably.
   dsmc::RunConfig c;
   c.lambda0 = 8;

@@ -68,12 +68,20 @@ void EscapeProbes::place(const Profile& profile, const ShellMesh& mesh, double l
 
 ProbeTally EscapeProbes::trace(const GasSnapshot& gas, const CollideVss& model, const KeplerMover& mover,
                                ThreadTeam& team) {
-  std::vector<ProbeTally> part(launches_.size());
+  // The crossings in thread order, dealt out in turn: they all happen in the thread that moves the molecules
+  // near r_b (threads move contiguous ranges of the radially sorted molecules), so each thread tracing its own
+  // would leave the others idle.
+  crossings_.clear();
+  for (auto& list : launches_) {
+    crossings_.insert(crossings_.end(), list.begin(), list.end());
+    list.clear();
+  }
+  const std::size_t T = launches_.size();
+  std::vector<ProbeTally> part(T);
   team.run([&](int t) {
     const auto k = static_cast<std::size_t>(t);
-    for (const ProbeLaunch& launch : launches_[k])
-      trace_one(launch, gas, model, mover, streams_[k], stacks_[k], part[k]);
-    launches_[k].clear();
+    for (std::size_t i = k; i < crossings_.size(); i += T)
+      trace_one(crossings_[i], gas, model, mover, streams_[k], stacks_[k], part[k]);
   });
   ProbeTally total;
   for (const ProbeTally& p : part) total.add(p);  // in thread order: the same sum for the same threads

@@ -99,7 +99,7 @@ class EscapeProbes {
 
   /// Thread t's crossings of this step (appended during the move, traced and cleared by trace()).
   std::vector<ProbeLaunch>& launches(int t) { return launches_[static_cast<std::size_t>(t)]; }
-  /// Traces every launch of the step through the gas: thread t its own list with its own stream.
+  /// Traces every launch of the step through the gas, dealt out to the threads in turn (each with its own stream).
   ProbeTally trace(const GasSnapshot& gas, const CollideVss& model, const KeplerMover& mover, ThreadTeam& team);
 
   /// Reads or writes the state a checkpoint keeps (streams, radius, window) with its reader or writer.
@@ -128,6 +128,7 @@ class EscapeProbes {
   double radius_ = 0;
   std::vector<double> target_;        // per cell: the weight window's weight (real molecules per probe)
   std::vector<std::vector<ProbeLaunch>> launches_;
+  std::vector<ProbeLaunch> crossings_;       // a step's launches of all threads, in thread order
   std::vector<std::vector<Probe>> stacks_;  // per thread: probes of the launch being traced
   std::vector<Engine> streams_;
 };
