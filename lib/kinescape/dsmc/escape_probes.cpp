@@ -153,7 +153,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     }
   // The collisions of one gas step in cell c, as NTC gives them to one molecule more there: each copy is in
   // Poisson(density * bound * dt) candidate pairs, taken in turn with a partner from its sub-cell, each colliding
-  // with probability sigma g / bound. Copies that collide go on alone; p keeps the others (false: none left).
+  // with probability sigma g / bound. Copies that collide go on alone (the last one as p itself).
   const auto collide = [&](Probe& p, std::uint32_t c, double dt) {
     const std::uint32_t begin = gas.offsets[c * S], end = gas.offsets[(c + 1) * S];
     const std::uint32_t own = c == parent_cell && parent < end ? 1 : 0;  // the parent, in this cell
@@ -240,8 +240,10 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
         dt = gas.dt * static_cast<double>(1u << level);
         tally.steps += 1;
         flight = fly(p, dt);
-        if (flight == Flight::escaped || level_at(p.r) >= level) break;
-        level = level_at(p.r);
+        if (flight == Flight::escaped) break;
+        const int to = level_at(p.r);
+        if (to >= level) break;
+        level = to;
         p = start;
       }
       if (flight != Flight::stays) break;

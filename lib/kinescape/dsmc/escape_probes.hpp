@@ -8,9 +8,10 @@
 // start from the crossing molecule's state and move through the gas as the step left it (a snapshot, after its
 // collisions), colliding with its molecules at the rate of one more molecule in the cell (partners from the
 // probe's sub-cell, as NTC picks them, never the crossing molecule itself) without changing them, in the gas's
-// own steps: the collisions of a step where the move left the probe, then the move of the next step. A probe ends when it falls below r_b (score 0) or leaves
-// through R1 with positive energy (score its weight and energy). The score of a step's crossings is that
-// step's estimate: no lag behind the source, unlike the count of real escapes at R1.
+// own steps: the collisions of a step where the move left the probe, then the move of the next step. A probe
+// ends when it falls below r_b (score 0) or leaves through R1 with positive energy (score its weight and energy).
+// The score of a step's crossings is that step's estimate: no lag behind the source, unlike the count of real
+// escapes at R1.
 //
 // Weight window: probes are split where they rise and rouletted where they fall, so that at the exobase
 // (l = H) and above `per_molecule` probes of weight 1/per_molecule stand for each real molecule, and below it
