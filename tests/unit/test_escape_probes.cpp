@@ -60,3 +60,37 @@ TEST_CASE("a profile collisional up to R1 leaves the probes off") {
   CHECK_FALSE(probes.on());
   CHECK(probes.radius() == 0);
 }
+
+TEST_CASE("without collisions every probe with positive energy escapes and no other, its thin-gas flight merged") {
+  const ShellMesh mesh = uniform_mesh();
+  EscapeProbes probes(8, false, 1, 1);
+  probes.place(barometric(mesh), mesh, lambda0, kn0, 0.25);
+  REQUIRE(probes.on());
+  // An empty gas: the probes fly their orbits, split by the window as they rise.
+  const Particles none;
+  const std::vector<std::uint32_t> offsets(mesh.cells() * 2 + 1, 0);
+  const std::vector<double> cell_weight(mesh.cells(), 1);
+  const std::vector<NtcState> ntc(mesh.cells(), NtcState{1});
+  const std::vector<std::uint8_t> levels(mesh.cells(), 0);
+  const GasSnapshot gas{none, offsets, mesh, cell_weight, ntc, 2, 0.01, levels};
+  const KeplerMover mover{lambda0 / 2};  // GM = lambda0 C0^2 / 2 in R0 C0^2
+  const double r = probes.radius() * (1 + 1e-9);
+  int unbound = 0, launched = 0;
+  for (double vr = 0.5; vr < 6; vr += 0.25)
+    for (double vt : {0.0, 0.7, 2.0}) {
+      probes.launches(0).push_back({r, vr, vt, 0});
+      ++launched;
+      if (vr * vr + vt * vt - 2 * mover.gm / r > 0) ++unbound;
+    }
+  REQUIRE(unbound > 3);
+  REQUIRE(unbound < launched - 3);
+  ThreadTeam team(1);
+  const ProbeTally tally = probes.trace(gas, CollideVss(1.0), mover, team);
+  CHECK(tally.launches == launched);
+  CHECK(tally.score == doctest::Approx(unbound).epsilon(1e-9).scale(0));
+  CHECK(tally.score2 == doctest::Approx(unbound).epsilon(1e-9).scale(0));  // each launch scores 1 or 0
+  // Flights of ~100 gas steps each (dt = 0.01), flown in a few long moves (the trials of halved stretches
+  // included): step by step they would take over 100 moves each.
+  CHECK(tally.steps < 16 * launched);
+  CHECK(tally.stretched > 2000);
+}

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <initializer_list>
 
 using doctest::Approx;
 using kinescape::dsmc::KeplerMover;
@@ -88,4 +89,54 @@ TEST_CASE("large steps are sub-stepped, so the orbit stays accurate") {
   for (int s = 0; s < 3000; ++s) advance(mover, r2, vr2, vt2, 1e-4);
   CHECK(r1 == Approx(r2).epsilon(1e-6).scale(0));
   CHECK(vr1 == Approx(vr2).epsilon(1e-5).scale(0));
+}
+
+TEST_CASE("the exact move lands where the leapfrog does with fine steps, on every conic, and keeps the invariants") {
+  const double gm = 5;
+  KeplerMover exact{gm}, fine{gm, 1e-4};
+  struct Start {
+    double r, vr, vt, t;
+  };
+  // Bound (outward, inward through the pericentre, past the apocentre), near-parabolic, unbound, near-radial,
+  // near-tangential.
+  for (const Start& s : {Start{1.0, 0.8, 2.0, 0.7}, Start{2.0, -1.5, 1.0, 0.9}, Start{1.2, 2.5, 0.5, 1.5},
+                         Start{1.0, 3.0, 1.0, 0.8}, Start{1.0, 3.5, 1.2, 2.0}, Start{1.5, 4.0, 0.0, 3.0},
+                         Start{1.0, 1e-3, 2.2, 2.5}, Start{1.3, 2.0, 1e-6, 0.4}}) {
+    CAPTURE(s.r);
+    CAPTURE(s.vr);
+    CAPTURE(s.vt);
+    double r1 = s.r, vr1 = s.vr, vt1 = s.vt, r2 = s.r, vr2 = s.vr, vt2 = s.vt;
+    vt1 *= exact.advance_exact(r1, vr1, vt1 * vt1, s.t);
+    const int steps = 20000;
+    for (int k = 0; k < steps; ++k) advance(fine, r2, vr2, vt2, s.t / steps);
+    // Relative to the orbit's own scales: speed, and the energy's terms (a parabola's energy is 0).
+    const double speed = std::hypot(s.vr, s.vt), scale = 0.5 * speed * speed + gm / s.r;
+    CHECK(r1 == Approx(r2).epsilon(1e-7).scale(0));
+    CHECK(std::abs(vr1 - vr2) <= 1e-6 * speed);
+    CHECK(std::abs(r1 * vt1 - s.r * s.vt) <= 1e-14 * s.r * speed);
+    CHECK(std::abs(energy(gm, r1, vr1, vt1) - energy(gm, s.r, s.vr, s.vt)) <= 1e-12 * scale);
+  }
+}
+
+TEST_CASE("the exact move flies an unbound orbit far out, its speed tending to the asymptotic one") {
+  const double gm = 5, r0 = 1.2, vr0 = 4, vt0 = 0.5;
+  for (double t : {1e2, 1e4, 1e6}) {
+    double r = r0, vr = vr0, vt = vt0;
+    vt *= KeplerMover{gm}.advance_exact(r, vr, vt * vt, t);
+    const double v_inf = std::sqrt(2 * energy(gm, r0, vr0, vt0));
+    CHECK(std::isfinite(r));
+    CHECK(r * vt == Approx(r0 * vt0).epsilon(1e-13).scale(0));
+    CHECK(energy(gm, r, vr, vt) == Approx(energy(gm, r0, vr0, vt0)).epsilon(1e-10).scale(0));
+    CHECK(r > v_inf * t);  // decelerating from above v_inf, by less and less
+    CHECK(r < std::hypot(vr0, vt0) * t + r0);
+  }
+}
+
+TEST_CASE("the exact move returns a bound orbit to its start after one radial period") {
+  const double gm = 5, r0 = 1.1, vr0 = 0.9, vt0 = 1.7;
+  const double a = -gm / (2 * energy(gm, r0, vr0, vt0));
+  double r = r0, vr = vr0, vt = vt0;
+  vt *= KeplerMover{gm}.advance_exact(r, vr, vt * vt, 2 * pi * std::sqrt(a * a * a / gm));
+  CHECK(r == Approx(r0).epsilon(1e-12).scale(0));
+  CHECK(vr == Approx(vr0).epsilon(1e-10).scale(0));
 }

@@ -15,7 +15,7 @@ namespace kinescape::dsmc {
 
 namespace {
 
-constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '7'};
+constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '8'};
 
 class Writer {
  public:

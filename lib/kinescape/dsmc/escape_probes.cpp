@@ -29,6 +29,8 @@ void ProbeTally::add(const ProbeTally& o) {
   splits += o.splits;
   aged += o.aged;
   clamped += o.clamped;
+  stretched += o.stretched;
+  score2 += o.score2;
 }
 
 EscapeProbes::EscapeProbes(int per_molecule, bool collisions, int threads, std::uint64_t seed)
@@ -80,8 +82,12 @@ ProbeTally EscapeProbes::trace(const GasSnapshot& gas, const CollideVss& model, 
   std::vector<ProbeTally> part(T);
   team.run([&](int t) {
     const auto k = static_cast<std::size_t>(t);
-    for (std::size_t i = k; i < crossings_.size(); i += T)
+    for (std::size_t i = k; i < crossings_.size(); i += T) {
+      const double before = part[k].score;
       trace_one(crossings_[i], gas, model, mover, streams_[k], stacks_[k], part[k]);
+      const double score = part[k].score - before;
+      part[k].score2 += score * score;
+    }
   });
   ProbeTally total;
   for (const ProbeTally& p : part) total.add(p);  // in thread order: the same sum for the same threads
@@ -119,6 +125,14 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
   }
   const std::uint32_t S = gas.subcells;
   const Particles& m = gas.molecules;
+  const double gm = mover.gm;
+  const double r_top = std::nextafter(r1, 0.0);  // the last cell's highest radius
+  // Flies p for time h, boundaries aside (a quiet stretch's move: one Kepler solve where long).
+  const auto drift = [&](Probe& p, double h) {
+    const double scale = mover.advance_long(p.r, p.vr, p.v1 * p.v1 + p.v2 * p.v2, h);
+    p.v1 *= scale;
+    p.v2 *= scale;
+  };
   // Flies p for time h: it stays, escaped at R1 (scored) or fell below r_b (absorption at R0 included).
   enum class Flight { stays, escaped, fell };
   const auto fly = [&](Probe& p, double h) {
@@ -127,7 +141,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     if (p.r >= r1) {
       double vt = std::sqrt(vt2) * scale;
       const double vt_moved = vt;
-      if (apply_boundaries(p.r, p.vr, vt, r1, mover.gm) == Fate::escaped) {
+      if (apply_boundaries(p.r, p.vr, vt, r1, gm) == Fate::escaped) {
         const auto copies = static_cast<double>(p.copies);
         tally.score += copies * p.weight;
         tally.energy += copies * p.weight * energy2(p.r, p.vr, vt * vt);
@@ -145,67 +159,78 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
   // (a molecule has N - 1 partners; counted as one, the parent, which shares the probe's velocity, would lengthen
   // every probe's first free flight and, with it, its chance to rise: measured +10%).
   const std::uint32_t parent_cell = gas.mesh.locate(launch.r);
-  std::uint32_t parent = gas.offsets[(parent_cell + 1) * S];  // none
+  std::uint32_t parent = UINT32_MAX;  // none
   for (std::uint32_t i = gas.offsets[parent_cell * S]; i < gas.offsets[(parent_cell + 1) * S]; ++i)
     if (m.r[i] == launch.r) {
       parent = i;
       break;
     }
-  // The collisions of one gas step in cell c, as NTC gives them to one molecule more there: each copy is in
-  // Poisson(density * bound * dt) candidate pairs, taken in turn with a partner from its sub-cell, each colliding
-  // with probability sigma g / bound. Copies that collide go on alone (the last one as p itself).
-  const auto collide = [&](Probe& p, std::uint32_t c, double dt) {
+  const auto holds_parent = [&](std::uint32_t from, std::uint32_t to) { return parent >= from && parent < to; };
+  // Partners per volume for a probe in cell c (the parent excluded).
+  const auto density = [&](std::uint32_t c) {
     const std::uint32_t begin = gas.offsets[c * S], end = gas.offsets[(c + 1) * S];
-    const std::uint32_t own = c == parent_cell && parent < end ? 1 : 0;  // the parent, in this cell
-    if (end - begin <= own) return;
-    const double density = (end - begin - own) * gas.cell_weight[c] / gas.mesh.volume(c);
-    const double speed = std::sqrt(p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2);
-    const double bound = std::max(gas.ntc[c].sigma_g_max, model.sigma_g(speed + 3));
-    const double mean = density * bound * dt;
+    const std::uint32_t partners = end - begin - (holds_parent(begin, end) ? 1 : 0);
+    return partners * gas.cell_weight[c] / gas.mesh.volume(c);
+  };
+  const auto majorant = [&](std::uint32_t c, double speed) {
+    return std::max(gas.ntc[c].sigma_g_max, model.sigma_g(speed + 3));
+  };
+  // The number of candidate pairs in a step, Poisson(mean) given at least one (none = e^-mean), by inversion.
+  const auto pairs_given_one = [&](double mean, double none) {
+    std::uint64_t pairs = 1;
+    const double u = none + uniform_open(rng) * (1 - none);
+    double term = none * mean, cdf = none + term;
+    while (cdf < u && term > 0) {
+      term *= mean / static_cast<double>(++pairs);
+      cdf += term;
+    }
+    return pairs;
+  };
+  // Takes `pairs` candidate pairs in turn for the single copy q in cell c (which holds a partner), each with a
+  // partner from q's sub-cell (any of the cell's if the sub-cell holds none) that collides with probability
+  // sigma g / bound. The partner keeps its velocity: the gas is not touched. True if any pair collided.
+  const auto take_pairs = [&](Probe& q, std::uint32_t c, std::uint64_t pairs, double bound) {
+    const double lo = gas.mesh.lo(c), width = gas.mesh.hi(c) - lo;
+    const auto sub = std::min(S - 1, static_cast<std::uint32_t>(std::max(0.0, (q.r - lo) * S / width)));
+    std::uint32_t from = gas.offsets[c * S + sub], to = gas.offsets[c * S + sub + 1];
+    if (to - from <= (holds_parent(from, to) ? 1u : 0u)) {
+      from = gas.offsets[c * S];
+      to = gas.offsets[(c + 1) * S];
+    }
+    const std::uint32_t skip = holds_parent(from, to) ? 1 : 0;
+    bool collided = false;
+    for (std::uint64_t k = 0; k < pairs; ++k) {
+      std::uint32_t j = from + static_cast<std::uint32_t>(uniform_open(rng) * (to - from - skip));
+      if (skip == 1 && j >= parent) ++j;
+      double gr = q.vr - m.vr[j], g1 = q.v1 - m.vt1[j], g2 = q.v2 - m.vt2[j];
+      const double sg = model.sigma_g(std::sqrt(gr * gr + g1 * g1 + g2 * g2));
+      if (sg > bound) tally.clamped += 1;  // sigma g above the majorant (counted)
+      if (uniform_open(rng) * bound >= sg) continue;
+      const double cr = 0.5 * (q.vr + m.vr[j]), c1 = 0.5 * (q.v1 + m.vt1[j]), c2 = 0.5 * (q.v2 + m.vt2[j]);
+      model.scatter(gr, g1, g2, rng);
+      q.vr = cr + 0.5 * gr;
+      q.v1 = c1 + 0.5 * g1;
+      q.v2 = c2 + 0.5 * g2;
+      collided = true;
+    }
+    return collided;
+  };
+  // The collisions of one gas step in cell c, as NTC gives them to one molecule more there: each copy is in
+  // Poisson(density * bound * dt) candidate pairs, each colliding with probability sigma g / bound. Copies that
+  // collide go on alone (the last one as p itself).
+  const auto collide = [&](Probe& p, std::uint32_t c, double dt) {
+    const double density_c = density(c);
+    if (density_c == 0) return;
+    const double bound = majorant(c, std::sqrt(p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2));
+    const double mean = density_c * bound * dt;
     const double none = std::exp(-mean);
     const std::uint64_t hit = passing(p.copies, 1 - none, rng);  // copies in at least one candidate pair
-    if (hit == 0) return;
-    const double lo = gas.mesh.lo(c), width = gas.mesh.hi(c) - lo;
-    const auto sub = std::min(S - 1, static_cast<std::uint32_t>(std::max(0.0, (p.r - lo) * S / width)));
-    std::uint32_t from = gas.offsets[c * S + sub], to = gas.offsets[c * S + sub + 1];
-    const auto holds_parent = [&] { return own == 1 && parent >= from && parent < to; };
-    if (to - from <= (holds_parent() ? 1u : 0u)) {  // no partner in the sub-cell: any molecule of the cell
-      from = begin;
-      to = end;
-    }
-    const std::uint32_t skip = holds_parent() ? 1 : 0;
     std::uint64_t left = p.copies;
     for (std::uint64_t h = 0; h < hit; ++h) {
-      // Candidate pairs of this copy: Poisson(mean) given at least one, by inversion.
-      std::uint64_t pairs = 1;
-      {
-        const double u = none + uniform_open(rng) * (1 - none);
-        double term = none * mean, cdf = none + term;
-        while (cdf < u && term > 0) {
-          term *= mean / static_cast<double>(++pairs);
-          cdf += term;
-        }
-      }
       Probe q = p;
       q.copies = 1;
-      bool collided = false;
-      for (std::uint64_t k = 0; k < pairs; ++k) {
-        std::uint32_t j = from + static_cast<std::uint32_t>(uniform_open(rng) * (to - from - skip));
-        if (skip == 1 && j >= parent) ++j;
-        double gr = q.vr - m.vr[j], g1 = q.v1 - m.vt1[j], g2 = q.v2 - m.vt2[j];
-        const double sg = model.sigma_g(std::sqrt(gr * gr + g1 * g1 + g2 * g2));
-        if (sg > bound) tally.clamped += 1;  // sigma g above the majorant (counted)
-        if (uniform_open(rng) * bound >= sg) continue;
-        // The partner keeps its velocity: the gas is not touched.
-        const double cr = 0.5 * (q.vr + m.vr[j]), c1 = 0.5 * (q.v1 + m.vt1[j]), c2 = 0.5 * (q.v2 + m.vt2[j]);
-        model.scatter(gr, g1, g2, rng);
-        q.vr = cr + 0.5 * gr;
-        q.v1 = c1 + 0.5 * g1;
-        q.v2 = c2 + 0.5 * g2;
-        collided = true;
-      }
-      if (!collided) continue;  // no pair collided: still one of p's identical copies
-      if (--left == 0) {        // the last copy: it goes on here
+      if (!take_pairs(q, c, pairs_given_one(mean, none), bound)) continue;  // still one of p's copies
+      if (--left == 0) {  // the last copy: it goes on here
         p = q;
         return;
       }
@@ -213,6 +238,108 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
       stack.push_back(q);
     }
     p.copies = left;
+  };
+  // A quiet stretch: where the next gas steps of p hold few candidate pairs (thin gas, most of a bound probe's
+  // flight), they are flown as one flight and the candidates drawn against a majorant over the stretch's radii
+  // (the null-collision method on the gas's step lattice): each copy's first step with a candidate is drawn
+  // directly, moved to, and its candidates thinned to the density there. The collisions keep the law of the
+  // steps (the gas's order, collisions at step starts); only the moves between them are merged, and the weight
+  // window and age roulette wait for the stretch's end (both keep every expectation wherever they are played).
+  // A stretch is shorter than half a radial period (so at most one turning point bounds its radii) and stays
+  // inside one step level; it may end with the probe's fall below r_b or its escape at R1 (the steps after that
+  // hold no collisions: a copy whose candidate step starts beyond is gone), never with a return from R1 or a dip
+  // below r_b and back. Returns the gas steps flown (p.copies = 0: every copy left it, by a collision or a
+  // boundary), 0 where no stretch of two steps fits.
+  const auto stretch = [&](Probe& p, std::uint32_t c, int level, double step) -> std::uint64_t {
+    const double vt2 = p.v1 * p.v1 + p.v2 * p.v2, v2 = p.vr * p.vr + vt2;
+    const double e2 = v2 - 2 * gm / p.r, ang2 = p.r * p.r * vt2;
+    const double local = collisions_ ? density(c) * majorant(c, std::sqrt(v2)) * step : 0;
+    double most = local > 0 ? quiet_candidates / local : static_cast<double>(max_stretch);
+    if (e2 < 0) {  // half a radial period at most (0.45): one turning point
+      const double a = -gm / e2;
+      most = std::min(most, 0.45 * 2 * M_PI * a * std::sqrt(a / gm) / step);
+    }
+    auto J = static_cast<std::uint64_t>(std::min(most, static_cast<double>(max_stretch)));
+    // 1/r of the turning points: roots of e2 + 2 gm s - ang2 s^2.
+    const double disc = std::sqrt(std::max(gm * gm + e2 * ang2, 0.0));
+    const double r_peri = ang2 > 0 ? ang2 / (gm + disc) : 0.0;
+    const double r_apo = ang2 > 0 && gm > disc ? ang2 / (gm - disc) : INFINITY;
+    // Scores the escape of `copies` copies of weight w with twice the specific energy e.
+    const auto escape = [&](std::uint64_t copies, double w, double e) {
+      tally.score += static_cast<double>(copies) * w;
+      tally.energy += static_cast<double>(copies) * w * e;
+      tally.escapes += static_cast<double>(copies);
+    };
+    for (; J >= 2; J /= 2) {
+      Probe q = p;
+      drift(q, static_cast<double>(J) * step);
+      tally.steps += 1;
+      double r_lo = std::min(p.r, q.r), r_hi = std::max(p.r, q.r);
+      if (p.vr <= 0 && q.vr >= 0) r_lo = std::min(r_lo, r_peri);
+      if (p.vr >= 0 && q.vr <= 0) r_hi = std::max(r_hi, r_apo);
+      const bool falls = q.r < radius_, escapes = q.r >= r1;
+      if (escapes && e2 <= 0) continue;      // a return from R1
+      if (!falls && r_lo < radius_) continue;  // a dip below r_b and back
+      if (!escapes && r_hi >= r1) continue;   // a return from R1 before the stretch's end
+      if (r_lo < 0.5) continue;                // a fall deep below R0 (and never through r = 0)
+      // Levels down to the lowest radius: a fall into a cell of a shorter step is flown again in that step.
+      const std::uint32_t c_lo = gas.mesh.locate(std::max(r_lo, 1.0)), c_hi = gas.mesh.locate(std::min(r_hi, r_top));
+      const std::uint32_t c_b = gas.mesh.locate(std::max(r_lo, radius_));
+      double dmax = 0, sgmax = 0;
+      bool one_level = true;
+      for (std::uint32_t k = c_lo; k <= c_hi && one_level; ++k) {
+        one_level = gas.cell_level[k] == level;
+        if (k < c_b) continue;  // below r_b: no collisions
+        dmax = std::max(dmax, density(k));
+        sgmax = std::max(sgmax, gas.ntc[k].sigma_g_max);
+      }
+      if (!one_level) continue;
+      const double bound = std::max(sgmax, model.sigma_g(std::sqrt(e2 + 2 * gm / std::max(r_lo, radius_)) + 3));
+      const double mean = collisions_ ? dmax * bound * step : 0;  // majorant candidates per step and copy
+      if (mean * static_cast<double>(J) > 2 * quiet_candidates) continue;
+      // Copies with a candidate somewhere in the stretch; the others fly it together.
+      const std::uint64_t busy = mean > 0 ? p.copies - passing(p.copies, std::exp(-mean * static_cast<double>(J)), rng) : 0;
+      std::uint64_t quiet = p.copies - busy;
+      const double none = std::exp(-mean);
+      for (std::uint64_t b = 0; b < busy; ++b) {
+        std::uint64_t from = 0;  // the stretch's steps from here on hold a candidate (given, for the first)
+        bool gone = false;
+        do {
+          // The first of the steps [from, J) with a candidate, given one: a truncated geometric law, by inversion.
+          const double rest = static_cast<double>(J - from);
+          const double x = -std::log1p(-uniform_open(rng) * -std::expm1(-mean * rest)) / mean;
+          const std::uint64_t k = from + std::min(J - from - 1, static_cast<std::uint64_t>(x));
+          Probe at = p;
+          at.copies = 1;
+          drift(at, static_cast<double>(k) * step);
+          tally.steps += 1;
+          gone = true;
+          if (at.r < radius_) break;  // it fell before step k
+          if (at.r >= r1) {           // it escaped before step k
+            escape(1, at.weight, e2);
+            break;
+          }
+          const std::uint32_t ck = gas.mesh.locate(at.r);
+          const double dk = density(ck);
+          if (dk > 0 && take_pairs(at, ck, pairs_given_one(mean, none), bound * dmax / dk)) {
+            at.age += static_cast<double>(k) * step;
+            at.collided = true;  // its move of step k is next
+            stack.push_back(at);
+            break;
+          }
+          gone = false;
+          from = k + 1;
+        } while (from < J && uniform_open(rng) < -std::expm1(-mean * static_cast<double>(J - from)));
+        if (!gone) ++quiet;  // no candidate collided: still one of p's copies
+      }
+      if (!falls && !escapes) tally.stretched += static_cast<double>(J);  // the others' last steps are unknown
+      if (escapes) escape(quiet, p.weight, e2);
+      q.copies = falls || escapes ? 0 : quiet;
+      q.age += static_cast<double>(J) * step;
+      p = q;
+      return J;
+    }
+    return 0;
   };
   stack.clear();
   Probe first{launch.r, launch.vr, launch.vt1, launch.vt2, 1.0, 0.0, 1, false};
@@ -229,25 +356,30 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     for (;;) {
       const std::uint32_t c = gas.mesh.locate(p.r);
       int level = gas.cell_level[c];
-      if (!p.collided && collisions_) collide(p, c, gas.dt * static_cast<double>(1u << level));
-      p.collided = false;
-      // A flight that ends in a cell of a shorter step is flown again in that step, as the gas does at a level
-      // boundary (cell-local steps only).
-      const Probe start = p;
-      double dt;
-      Flight flight;
-      for (;;) {
-        dt = gas.dt * static_cast<double>(1u << level);
-        tally.steps += 1;
-        flight = fly(p, dt);
-        if (flight == Flight::escaped) break;
-        const int to = level_at(p.r);
-        if (to >= level) break;
-        level = to;
-        p = start;
+      const double cell_dt = gas.dt * static_cast<double>(1u << level);
+      if (!p.collided && stretch(p, c, level, cell_dt) > 0) {
+        if (p.copies == 0) break;  // every copy left on the way: collided (they go on alone), fell or escaped
+      } else {
+        if (!p.collided && collisions_) collide(p, c, cell_dt);
+        p.collided = false;
+        // A flight that ends in a cell of a shorter step is flown again in that step, as the gas does at a level
+        // boundary (cell-local steps only).
+        const Probe start = p;
+        double dt;
+        Flight flight;
+        for (;;) {
+          dt = gas.dt * static_cast<double>(1u << level);
+          tally.steps += 1;
+          flight = fly(p, dt);
+          if (flight == Flight::escaped) break;
+          const int to = level_at(p.r);
+          if (to >= level) break;
+          level = to;
+          p = start;
+        }
+        if (flight != Flight::stays) break;
+        p.age += dt;
       }
-      if (flight != Flight::stays) break;
-      p.age += dt;
       if (p.age > max_life) {  // each copy survives 1 in 2, with twice the weight
         tally.aged += 1;
         p.weight *= 2;

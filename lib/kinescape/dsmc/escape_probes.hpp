@@ -24,6 +24,15 @@
 // a split after the last collision would only make copies that fly together. A probe older than max_life
 // survives a roulette of 1/2 (weight doubled, age reset). Splitting and roulette keep every expectation.
 //
+// Quiet stretches: most of a bound probe's flight is through thin gas where a step holds few candidate pairs
+// (measured at lambda0 = 10, Kn0 = 0.01: 48% of probe steps had < 0.01 candidates, 82% < 0.1). There the next
+// J gas steps (J candidates about 1/2 per copy at most, within one step level, above r_b, below R1 and half a
+// radial period) are flown as one move, and the candidates drawn against a majorant over the stretch's radii,
+// the null-collision method on the gas's own step lattice: each copy's first step with a candidate is drawn
+// from the truncated geometric law, the copy moved there and the candidates thinned to the density there. The
+// steps' law is kept exactly (collisions at step starts, where the gas's own step has them); only the moves
+// between them are merged, and the weight window and age roulette are played at the stretch's end.
+//
 // Variance: the count of real escapes is a Bernoulli trial per crossing; the probes follow per_molecule times
 // more of the energizing collisions near the exobase. What no estimator removes is the gas's own fluctuation:
 // the escape rate of the simulated atmosphere wanders with its finite number of molecules (batch
@@ -61,6 +70,8 @@ struct ProbeTally {
   double splits = 0;     // probes created by splitting
   double aged = 0;       // roulettes played on probes older than max_life
   double clamped = 0;    // collision tests whose probability exceeded 1 (taken as 1: too few collisions)
+  double stretched = 0;  // gas steps flown in quiet stretches that end between r_b and R1 (one probe step each)
+  double score2 = 0;     // sum over launches of the squared score: the probes' own variance, were the gas frozen
   void add(const ProbeTally& o);
 };
 
@@ -82,6 +93,9 @@ class EscapeProbes {
   /// probe put on an orbit that never dips below r_b (a satellite orbit, reached through collisions) lives longer.
   static constexpr double max_life = 100;
   static constexpr std::uint64_t max_copies = std::uint64_t{1} << 32;  // identical copies in one record, at most
+  /// A quiet stretch holds at most about this many candidate pairs per copy (where more, the probe takes one step).
+  static constexpr double quiet_candidates = 0.5;
+  static constexpr std::uint64_t max_stretch = std::uint64_t{1} << 20;  // gas steps in one stretch, at most
 
   EscapeProbes() = default;
   /// `per_molecule` probes per real molecule at the exobase (0: off); `collisions` as the gas's.

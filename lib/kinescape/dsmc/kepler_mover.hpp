@@ -69,6 +69,66 @@ struct KeplerMover {
     r = std::abs(r_out - rr) < std::abs(r_in - rr) ? r_out : r_in;
     return r_old / r;
   }
+
+  /// advance() where it takes at most 8 sub-steps, advance_exact() beyond: the cheaper of the two (measured on
+  /// these machines, -O2: a leapfrog sub-step ~14 ns, an exact solve 100-190 ns).
+  double advance_long(double& r, double& vr, double vt2, double dt) const {
+    const double rate2 = 2 * (gm / (r * r * r) + (vr * vr + vt2) / (r * r));
+    return rate2 * dt * dt > 64 * accuracy * accuracy ? advance_exact(r, vr, vt2, dt) : advance(r, vr, vt2, dt);
+  }
+
+  /// The same move on the exact Kepler orbit, at a cost that does not grow with dt (for long flights through
+  /// thin gas): the universal-variable Kepler equation solved by Laguerre's iteration (Conway 1986, robust
+  /// from any start on every conic). Not for orbits through r = 0. Returns r_old / r_new, as advance().
+  double advance_exact(double& r, double& vr, double vt2, double dt) const {
+    if (gm == 0) return advance(r, vr, vt2, dt);
+    const double r0 = r, mu = std::sqrt(gm);
+    const double alpha = 2 / r0 - (vr * vr + vt2) / gm;  // 1/a (negative: unbound)
+    const double sigma0 = r0 * vr / mu, beta = 1 - alpha * r0;
+    // Stumpff functions C(z) and S(z), z = alpha chi^2.
+    const auto stumpff = [](double z, double& c, double& s) {
+      if (std::abs(z) < 0.1) {
+        c = 0.5 - z * (1.0 / 24 - z * (1.0 / 720 - z * (1.0 / 40320 - z / 3628800)));
+        s = 1.0 / 6 - z * (1.0 / 120 - z * (1.0 / 5040 - z * (1.0 / 362880 - z / 39916800)));
+      } else if (z > 0) {
+        const double q = std::sqrt(z);
+        c = (1 - std::cos(q)) / z;
+        s = (q - std::sin(q)) / (z * q);
+      } else {
+        const double q = std::sqrt(-z);
+        c = (std::cosh(q) - 1) / -z;
+        s = (std::sinh(q) - q) / (-z * q);
+      }
+    };
+    // Starts (Vallado 2013, algorithm 8): chi grows like t on an ellipse, like log t on a hyperbola, where the
+    // short-time start mu t / r0 would overflow cosh.
+    double chi = mu * dt / r0, c = 0.5, s = 1.0 / 6, rr = r0;
+    if (alpha > 0) {
+      chi = std::min(chi, mu * dt * alpha + 1 / std::sqrt(alpha));
+    } else if (alpha < 0) {
+      const double a = 1 / alpha, den = r0 * vr + std::sqrt(-gm * a) * beta;
+      const double arg = -2 * gm * alpha * dt / den;
+      if (den > 0 && arg > 1) chi = std::min(chi, std::sqrt(-a) * std::log(arg));
+    }
+    for (int it = 0; it < 50; ++it) {
+      const double chi2 = chi * chi, z = alpha * chi2;
+      stumpff(z, c, s);
+      const double f = sigma0 * chi2 * c + beta * chi2 * chi * s + r0 * chi - mu * dt;
+      rr = chi2 * c + sigma0 * chi * (1 - z * s) + r0 * (1 - z * c);  // f'
+      const double f2 = sigma0 * (1 - z * c) + beta * chi * (1 - z * s);  // f''
+      const double root = std::sqrt(std::abs(16 * rr * rr - 20 * f * f2));
+      const double step = 5 * f / (rr + std::copysign(root, rr));
+      chi -= step;
+      if (std::abs(step) <= 1e-15 * std::abs(chi)) break;
+    }
+    const double chi2 = chi * chi, z = alpha * chi2;
+    stumpff(z, c, s);
+    rr = chi2 * c + sigma0 * chi * (1 - z * s) + r0 * (1 - z * c);
+    const double sigma = sigma0 * (1 - z * c) + beta * chi * (1 - z * s);  // r vr / sqrt(GM)
+    r = rr;
+    vr = sigma * mu / rr;
+    return r0 / rr;
+  }
 };
 
 }  // namespace kinescape::dsmc

@@ -5,6 +5,7 @@
 #include "kinescape/error.hpp"
 #include "kinescape/version.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -86,6 +87,14 @@ nlohmann::ordered_json run_record(const dsmc::Simulation& sim, const dsmc::RunSu
     j["probe_splits"] = s.probes.splits;
     j["probe_age_roulettes"] = s.probes.aged;
     j["probe_clamped_collisions"] = s.probes.clamped;
+    j["probe_stretched_steps"] = s.probes.stretched;
+    // Phi's relative error split in two: the probes' own noise (launches independent given the gas) and the rest,
+    // the gas's fluctuation, which more probes cannot shrink.
+    if (s.probes.score > 0 && s.phi > 0) {
+      const double noise = std::sqrt(s.probes.score2) / s.probes.score, total = s.phi_err / s.phi;
+      j["probe_noise_rel"] = noise;
+      j["probe_gas_fluctuation_rel"] = std::sqrt(std::max(0.0, total * total - noise * noise));
+    }
   }
   const Sampled sp = occupied(sim.profile());
   if (sp.r.size() >= 2) {
