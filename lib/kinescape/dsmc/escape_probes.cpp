@@ -152,9 +152,46 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     }
     p.v1 *= scale;
     p.v2 *= scale;
-    return p.r >= radius_ ? Flight::stays : Flight::fell;
+    return p.r >= 1 ? Flight::stays : Flight::fell;  // absorbed at R0
   };
-  const auto level_at = [&](double r) { return gas.cell_level[gas.mesh.locate(std::max(r, 1.0))]; };
+  const auto level_at = [&](double r) { return gas.cell_level[gas.mesh.locate(r)]; };
+  const auto period = [&](int level) { return gas.dt * static_cast<double>(1u << level); };
+  // The move of one step of `level` from a cell of that level, as the gas makes it (Simulation::move and
+  // cross_level): a move that ends in a cell of another level continues by a random whole number of steps
+  // (0 .. 2^(into - from) - 1) of the shorter, so that its phase is uniform over the longer (into a coarser level
+  // after the step; into a finer one after the step flown again in the finer steps, up to the first to end in a
+  // cell finer than the start). No collisions in between, as in the gas: the step's collisions came before.
+  // Adds the time flown to `flown`; a probe that ends below r_b fell.
+  const auto move = [&](Probe& p, int level, double& flown) {
+    const auto step = [&](double h) {
+      tally.steps += 1;
+      flown += h;
+      return fly(p, h);
+    };
+    const auto spread_phase = [&](int from, int into) {
+      if (into <= from) return Flight::stays;
+      const auto extra = static_cast<int>(uniform_open(rng) * static_cast<double>(1 << (into - from)));
+      return extra > 0 ? step(extra * period(from)) : Flight::stays;
+    };
+    const Probe start = p;
+    const double flown_before = flown;
+    Flight flight = step(period(level));
+    if (flight == Flight::stays) {
+      const int to = level_at(p.r);
+      if (to > level) {
+        flight = spread_phase(level, to);
+      } else if (to < level) {
+        p = start;
+        flown = flown_before;
+        for (int k = 0; k < (1 << (level - to)); ++k) {
+          if ((flight = step(period(to))) != Flight::stays) break;
+          if (level_at(p.r) < level) break;
+        }
+        if (flight == Flight::stays) flight = spread_phase(to, level_at(p.r));
+      }
+    }
+    return flight == Flight::stays && p.r < radius_ ? Flight::fell : flight;
+  };
   // The crossing molecule itself is in the snapshot (where the move left it): its stand-ins never collide with it
   // (a molecule has N - 1 partners; counted as one, the parent, which shares the probe's velocity, would lengthen
   // every probe's first free flight and, with it, its chance to rise: measured +10%).
@@ -355,30 +392,16 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     // lambda0 = 8, Kn0 = 0.03, shrinking only as the gas's own step and cells were refined: paper.md).
     for (;;) {
       const std::uint32_t c = gas.mesh.locate(p.r);
-      int level = gas.cell_level[c];
-      const double cell_dt = gas.dt * static_cast<double>(1u << level);
+      const int level = gas.cell_level[c];
+      const double cell_dt = period(level);
       if (!p.collided && stretch(p, c, level, cell_dt) > 0) {
         if (p.copies == 0) break;  // every copy left on the way: collided (they go on alone), fell or escaped
       } else {
         if (!p.collided && collisions_) collide(p, c, cell_dt);
         p.collided = false;
-        // A flight that ends in a cell of a shorter step is flown again in that step, as the gas does at a level
-        // boundary (cell-local steps only).
-        const Probe start = p;
-        double dt;
-        Flight flight;
-        for (;;) {
-          dt = gas.dt * static_cast<double>(1u << level);
-          tally.steps += 1;
-          flight = fly(p, dt);
-          if (flight == Flight::escaped) break;
-          const int to = level_at(p.r);
-          if (to >= level) break;
-          level = to;
-          p = start;
-        }
-        if (flight != Flight::stays) break;
-        p.age += dt;
+        double flown = 0;
+        if (move(p, level, flown) != Flight::stays) break;
+        p.age += flown;
       }
       if (p.age > max_life) {  // each copy survives 1 in 2, with twice the weight
         tally.aged += 1;

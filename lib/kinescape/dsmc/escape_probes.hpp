@@ -8,7 +8,8 @@
 // start from the crossing molecule's state and move through the gas as the step left it (a snapshot, after its
 // collisions), colliding with its molecules at the rate of one more molecule in the cell (partners from the
 // probe's sub-cell, as NTC picks them, never the crossing molecule itself) without changing them, in the gas's
-// own steps: the collisions of a step where the move left the probe, then the move of the next step. A probe
+// own steps: the collisions of a step where the move left the probe, then the move of the next step (across a
+// step-level boundary continued as the gas continues it, Simulation::cross_level). A probe
 // ends when it falls below r_b (score 0) or leaves through R1 with positive energy (score its weight and energy).
 // The score of a step's crossings is that step's estimate: no lag behind the source, unlike the count of real
 // escapes at R1.
@@ -26,7 +27,7 @@
 //
 // Quiet stretches: most of a bound probe's flight is through thin gas where a step holds few candidate pairs
 // (measured at lambda0 = 10, Kn0 = 0.01: 48% of probe steps had < 0.01 candidates, 82% < 0.1). There the next
-// J gas steps (J candidates about 1/2 per copy at most, within one step level, above r_b, below R1 and half a
+// J gas steps (about 1/2 candidate per copy in all at most, within one step level, above r_b, below R1 and half a
 // radial period) are flown as one move, and the candidates drawn against a majorant over the stretch's radii,
 // the null-collision method on the gas's own step lattice: each copy's first step with a candidate is drawn
 // from the truncated geometric law, the copy moved there and the candidates thinned to the density there. The
