@@ -140,3 +140,20 @@ TEST_CASE("the exact move returns a bound orbit to its start after one radial pe
   CHECK(r == Approx(r0).epsilon(1e-12).scale(0));
   CHECK(vr == Approx(vr0).epsilon(1e-10).scale(0));
 }
+
+TEST_CASE("the exact move follows an inward unbound orbit through its pericentre and far out") {
+  // Falling on a hyperbola: the short-time start of the Kepler equation would overflow cosh for long times.
+  const double gm = 10, r0 = 1.3, vr0 = -4.5, vt0 = 1.5;
+  for (double t : {0.5, 50.0, 5e3}) {
+    double r = r0, vr = vr0, vt = vt0;
+    vt *= KeplerMover{gm}.advance_exact(r, vr, vt * vt, t);
+    CHECK(std::isfinite(r));
+    CHECK(r * vt == Approx(r0 * vt0).epsilon(1e-12).scale(0));
+    CHECK(energy(gm, r, vr, vt) == Approx(energy(gm, r0, vr0, vt0)).epsilon(1e-9).scale(0));
+  }
+  double r1 = r0, vr1 = vr0, vt1 = vt0, r2 = r0, vr2 = vr0, vt2 = vt0;
+  vt1 *= KeplerMover{gm}.advance_exact(r1, vr1, vt1 * vt1, 0.5);
+  const KeplerMover fine{gm, 1e-4};
+  for (int k = 0; k < 20000; ++k) advance(fine, r2, vr2, vt2, 0.5 / 20000);
+  CHECK(r1 == Approx(r2).epsilon(1e-7).scale(0));
+}

@@ -296,7 +296,10 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
       const double a = -gm / e2;
       most = std::min(most, 0.45 * 2 * M_PI * a * std::sqrt(a / gm) / step);
     }
-    auto J = static_cast<std::uint64_t>(std::min(most, static_cast<double>(max_stretch)));
+    // Tries start at the probe's reach, so that where stretches keep failing (near R1, a level boundary, a dip
+    // below r_b) a step costs a try or two, not a halving from 2^20 each time.
+    auto J = static_cast<std::uint64_t>(std::min(most, static_cast<double>(p.reach)));
+    const std::uint64_t first_try = J;
     // 1/r of the turning points: roots of e2 + 2 gm s - ang2 s^2.
     const double disc = std::sqrt(std::max(gm * gm + e2 * ang2, 0.0));
     const double r_peri = ang2 > 0 ? ang2 / (gm + disc) : 0.0;
@@ -373,13 +376,15 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
       if (escapes) escape(quiet, p.weight, e2);
       q.copies = falls || escapes ? 0 : quiet;
       q.age += static_cast<double>(J) * step;
+      q.reach = std::min(4 * J, max_stretch);
       p = q;
       return J;
     }
+    p.reach = std::max<std::uint64_t>(4, first_try / 16);
     return 0;
   };
   stack.clear();
-  Probe first{launch.r, launch.vr, launch.vt1, launch.vt2, 1.0, 0.0, 1, false};
+  Probe first{launch.r, launch.vr, launch.vt1, launch.vt2, 1.0, 0.0, 1, false, max_stretch};
   if (!window(first, parent_cell, rng, tally)) return;
   tally.launches += 1;
   stack.push_back(first);

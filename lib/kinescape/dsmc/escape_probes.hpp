@@ -133,6 +133,7 @@ class EscapeProbes {
     double r, vr, v1, v2, weight, age;
     std::uint64_t copies;
     bool collided;
+    std::uint64_t reach;  // the longest quiet stretch to try next (4x one that fit; 1/16 of the first try when none did)
   };
   void trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, const CollideVss& model,
                  const KeplerMover& mover, Engine& rng, std::vector<Probe>& stack, ProbeTally& tally) const;

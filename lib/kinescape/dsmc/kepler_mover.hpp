@@ -109,6 +109,7 @@ struct KeplerMover {
       const double a = 1 / alpha, den = r0 * vr + std::sqrt(-gm * a) * beta;
       const double arg = -2 * gm * alpha * dt / den;
       if (den > 0 && arg > 1) chi = std::min(chi, std::sqrt(-a) * std::log(arg));
+      chi = std::min(chi, 50 / std::sqrt(-alpha));  // cosh(sqrt(-z)) finite from any start (inward orbits)
     }
     for (int it = 0; it < 50; ++it) {
       const double chi2 = chi * chi, z = alpha * chi2;
@@ -125,6 +126,7 @@ struct KeplerMover {
     stumpff(z, c, s);
     rr = chi2 * c + sigma0 * chi * (1 - z * s) + r0 * (1 - z * c);
     const double sigma = sigma0 * (1 - z * c) + beta * chi * (1 - z * s);  // r vr / sqrt(GM)
+    if (!(rr > 0 && std::isfinite(rr) && std::isfinite(sigma))) return advance(r, vr, vt2, dt);  // never, we hope
     r = rr;
     vr = sigma * mu / rr;
     return r0 / rr;
