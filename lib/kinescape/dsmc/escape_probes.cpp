@@ -133,6 +133,12 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     p.v1 *= scale;
     p.v2 *= scale;
   };
+  // Scores the escape of `copies` copies of weight w with twice the specific energy e.
+  const auto escape = [&](std::uint64_t copies, double w, double e) {
+    tally.score += static_cast<double>(copies) * w;
+    tally.energy += static_cast<double>(copies) * w * e;
+    tally.escapes += static_cast<double>(copies);
+  };
   // Flies p for time h: it stays, escaped at R1 (scored) or fell below r_b (absorption at R0 included).
   enum class Flight { stays, escaped, fell };
   const auto fly = [&](Probe& p, double h) {
@@ -142,10 +148,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
       double vt = std::sqrt(vt2) * scale;
       const double vt_moved = vt;
       if (apply_boundaries(p.r, p.vr, vt, r1, gm) == Fate::escaped) {
-        const auto copies = static_cast<double>(p.copies);
-        tally.score += copies * p.weight;
-        tally.energy += copies * p.weight * energy2(p.r, p.vr, vt * vt);
-        tally.escapes += copies;
+        escape(p.copies, p.weight, energy2(p.r, p.vr, vt * vt));
         return Flight::escaped;
       }
       if (vt_moved > 0) scale *= vt / vt_moved;  // reflected: v_t follows the mirrored radius
@@ -304,12 +307,6 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     const double disc = std::sqrt(std::max(gm * gm + e2 * ang2, 0.0));
     const double r_peri = ang2 > 0 ? ang2 / (gm + disc) : 0.0;
     const double r_apo = ang2 > 0 && gm > disc ? ang2 / (gm - disc) : INFINITY;
-    // Scores the escape of `copies` copies of weight w with twice the specific energy e.
-    const auto escape = [&](std::uint64_t copies, double w, double e) {
-      tally.score += static_cast<double>(copies) * w;
-      tally.energy += static_cast<double>(copies) * w * e;
-      tally.escapes += static_cast<double>(copies);
-    };
     for (; J >= 2; J /= 2) {
       Probe q = p;
       drift(q, static_cast<double>(J) * step);
