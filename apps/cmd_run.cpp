@@ -71,11 +71,14 @@ class ProgressPrinter {
       std::fprintf(stderr, "\r\033[K%s", line);
       return;
     }
+    // A line per new decile, and one a minute at least: the fraction can fall back (the error estimate is
+    // noisy, the first escape restarts it) or stay unknown, and a log must still show the run alive.
     const int decile = p.fraction >= 0 ? static_cast<int>(10 * p.fraction) : -1;
-    if (p.phase != last_phase_ || decile > last_decile_ || (decile < 0 && ++quiet_ % 20 == 0)) {
+    if (p.phase != last_phase_ || decile > last_decile_ || elapsed - last_line_ >= heartbeat_seconds) {
       std::fprintf(stderr, "%s\n", line);
       last_decile_ = decile;
       last_phase_ = p.phase;
+      last_line_ = elapsed;
     }
   }
   ~ProgressPrinter() {
@@ -92,7 +95,9 @@ class ProgressPrinter {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   bool sampling_started_ = false;
   double sampling_start_ = 0;
-  int last_decile_ = -1, quiet_ = 0;
+  static constexpr double heartbeat_seconds = 60;
+  int last_decile_ = -1;
+  double last_line_ = 0;
   dsmc::Phase last_phase_ = dsmc::Phase::done;
 };
 

@@ -29,6 +29,9 @@ void add_numerics_options(po::options_description& options) {
        "escape probes per upward crossing of the launch radius (0: off; count real escapes only)")
       ("probe-depth", po::value<double>()->default_value(d.probe_depth),
        "launch radius of the escape probes: where l = this * scale height")
+      ("probe-energy-split", po::value<double>()->default_value(d.probe_energy_split),
+       "escape probes' energy window: K, probes of positive energy are split e^K times more than those K kT "
+       "below (0: off; for rare escape, lambda0 >~ 15)")
       ("initial", po::value<std::string>()->default_value("auto"), "start: auto | empty | barometric")
       ("warmup-split", po::value<int>()->default_value(0),
        "coarse warm-up: split each molecule into N once steady (0: auto, 1: none)");
@@ -52,6 +55,7 @@ void read_numerics_options(const po::variables_map& vm, dsmc::RunConfig& c) {
   c.min_fine_time = vm["min-fine-time"].as<double>();
   c.escape_probes = vm["escape-probes"].as<int>();
   c.probe_depth = vm["probe-depth"].as<double>();
+  c.probe_energy_split = vm["probe-energy-split"].as<double>();
   c.initial_state = vm["initial"].as<std::string>();
   c.warmup_split = vm["warmup-split"].as<int>();
 }

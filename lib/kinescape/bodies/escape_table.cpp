@@ -127,7 +127,8 @@ nlohmann::json trajectory_of_run(const nlohmann::json& run) {
   config.resolve();
   nlohmann::json c = config.to_json();
   for (const char* control : {"target_error", "min_batches", "max_batches", "max_time", "vdf_radii", "batch_time",
-                              "min_transient", "max_transient", "min_fine_time", "escape_probes", "probe_depth"})
+                              "min_transient", "max_transient", "min_fine_time", "escape_probes", "probe_depth",
+                              "probe_energy_split"})
     c.erase(control);
   return c;
 }

@@ -15,7 +15,7 @@ namespace kinescape::dsmc {
 
 namespace {
 
-constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '8'};
+constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '9'};
 
 class Writer {
  public:

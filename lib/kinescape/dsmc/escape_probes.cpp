@@ -33,8 +33,9 @@ void ProbeTally::add(const ProbeTally& o) {
   score2 += o.score2;
 }
 
-EscapeProbes::EscapeProbes(int per_molecule, bool collisions, int threads, std::uint64_t seed)
+EscapeProbes::EscapeProbes(int per_molecule, double energy_split, bool collisions, int threads, std::uint64_t seed)
     : probe_weight_(per_molecule > 0 ? 1.0 / per_molecule : 0.0),
+      energy_split_(energy_split),
       collisions_(collisions),
       launches_(static_cast<std::size_t>(threads)),
       stacks_(static_cast<std::size_t>(threads)) {
@@ -60,6 +61,8 @@ void EscapeProbes::place(const Profile& profile, const ShellMesh& mesh, double l
   std::uint32_t exobase = launch;
   while (exobase + 1 < cells && knudsen(exobase) < 1) ++exobase;
   const double n_exo = profile.n[exobase] > 0 ? profile.n[exobase] : INFINITY;
+  theta2_ = profile.T[exobase] > 0 ? profile.T[exobase] : 1.0;
+  gm_ = 0.5 * lambda0;
   target_.assign(cells, INFINITY);
   double target = INFINITY;
   for (std::uint32_t c = launch; c < cells; ++c) {
@@ -95,7 +98,7 @@ ProbeTally EscapeProbes::trace(const GasSnapshot& gas, const CollideVss& model, 
 }
 
 bool EscapeProbes::window(Probe& p, std::uint32_t c, Engine& rng, ProbeTally& tally) const {
-  const double target = target_[c];
+  const double target = window_weight(c, p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2 - 2 * gm_ / p.r);
   if (p.weight < 0.5 * target) {  // roulette: each copy survives with probability weight / target, at the target
     p.copies = passing(p.copies, p.weight / target, rng);
     p.weight = target;

@@ -25,6 +25,13 @@
 // a split after the last collision would only make copies that fly together. A probe older than max_life
 // survives a roulette of 1/2 (weight doubled, age reset). Splitting and roulette keep every expectation.
 //
+// Energy window (optional, for rare escape): the weight window's weight is also divided by exp((e - e_lo) / kT)
+// for a probe's specific energy e between e_lo = -K kT and 0 (kT of the exobase; none below e_lo, e^K at and
+// above 0), so that a probe raised in energy by a collision is split, and one that loses it rouletted. That is
+// importance sampling of the energizing collisions by the Boltzmann factor, which is how the chance to reach an
+// energy falls in a near-Maxwellian gas: at lambda0 = 20 an escape needs ~20 kT and the height window alone
+// leaves one scored escape per ~10^8 launches. Expectations are kept (splitting and roulette), whatever K.
+//
 // Quiet stretches: most of a bound probe's flight is through thin gas where a step holds few candidate pairs
 // (measured at lambda0 = 10, Kn0 = 0.01: 48% of probe steps had < 0.01 candidates, 82% < 0.1). There the next
 // J gas steps (about 1/2 candidate per copy in all at most, within one step level, above r_b, below R1 and half a
@@ -54,6 +61,8 @@
 #include "kinescape/dsmc/shell_mesh.hpp"
 #include "kinescape/dsmc/thread_team.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -93,24 +102,31 @@ class EscapeProbes {
   /// Age (R0/C0) at which a probe plays a roulette: bound probes rise and fall back within a few R0/C0; only a
   /// probe put on an orbit that never dips below r_b (a satellite orbit, reached through collisions) lives longer.
   static constexpr double max_life = 100;
-  static constexpr std::uint64_t max_copies = std::uint64_t{1} << 32;  // identical copies in one record, at most
+  static constexpr std::uint64_t max_copies = std::uint64_t{1} << 48;  // identical copies in one record, at most
   /// A quiet stretch holds at most about this many candidate pairs per copy (where more, the probe takes one step).
   static constexpr double quiet_candidates = 0.5;
   static constexpr std::uint64_t max_stretch = std::uint64_t{1} << 20;  // gas steps in one stretch, at most
 
   EscapeProbes() = default;
-  /// `per_molecule` probes per real molecule at the exobase (0: off); `collisions` as the gas's.
-  EscapeProbes(int per_molecule, bool collisions, int threads, std::uint64_t seed);
+  /// `per_molecule` probes per real molecule at the exobase (0: off), `energy_split` the energy window's K (0:
+  /// none); `collisions` as the gas's.
+  EscapeProbes(int per_molecule, double energy_split, bool collisions, int threads, std::uint64_t seed);
 
   /// Places the probes on a sampled profile: the launch radius is the lower edge of the first cell whose mean
   /// free path reaches `depth` times the scale height T r^2 / lambda0 (r without gravity), at least the first
-  /// cell's upper edge (the source emits there); the weight window follows the profile's density. Leaves the
+  /// cell's upper edge (the source emits there); the weight window follows the profile's density (and the energy
+  /// window its temperature at the exobase). Leaves the
   /// probes off (radius 0) if no cell below R1 qualifies.
   void place(const Profile& profile, const ShellMesh& mesh, double lambda0, double kn0, double depth);
 
   double radius() const { return radius_; }
-  /// The weight window's weight in cell c (real molecules per probe; infinite below the launch cell).
-  double window_weight(std::uint32_t c) const { return target_[c]; }
+  /// The weight window's weight in cell c (real molecules per probe; infinite below the launch cell), for a probe
+  /// of twice the specific energy e2 (C0^2): the energy window divides it by up to e^K.
+  double window_weight(std::uint32_t c, double e2) const {
+    const double kT2 = theta2_;  // 2 kT / m in C0^2, the unit of e2's Boltzmann factor
+    if (energy_split_ == 0) return target_[c];
+    return target_[c] * std::exp(-(std::clamp(e2, -energy_split_ * kT2, 0.0) + energy_split_ * kT2) / kT2);
+  }
   bool on() const { return probe_weight_ > 0 && radius_ > 0; }
 
   /// Thread t's crossings of this step (appended during the move, traced and cleared by trace()).
@@ -123,6 +139,8 @@ class EscapeProbes {
   void serialize(IO& io) {
     for (auto& e : streams_) io.engine(e);
     io.pod(radius_);
+    io.pod(theta2_);
+    io.pod(gm_);
     io.vec(target_);
   }
 
@@ -141,8 +159,11 @@ class EscapeProbes {
   bool window(Probe& p, std::uint32_t c, Engine& rng, ProbeTally& tally) const;
 
   double probe_weight_ = 0;  // the weight window at the exobase
+  double energy_split_ = 0;  // the energy window's K (0: none)
   bool collisions_ = true;
   double radius_ = 0;
+  double theta2_ = 1;  // T / T0 at the exobase: 2 kT / m in C0^2
+  double gm_ = 0;      // lambda0 / 2
   std::vector<double> target_;        // per cell: the weight window's weight (real molecules per probe)
   std::vector<std::vector<ProbeLaunch>> launches_;
   std::vector<ProbeLaunch> crossings_;       // a step's launches of all threads, in thread order

@@ -69,6 +69,7 @@ void RunConfig::resolve() {
   for (double r : vdf_radii) require_between("vdf-radius", r, 1.0, r1, false, true);
   require_between("escape-probes", escape_probes, 0, 4096);
   require_between("probe-depth", probe_depth, 0.0, 1.0, true);
+  require_between("probe-energy-split", probe_energy_split, 0.0, 40.0);
   require_between("threads", threads, 1, 256);
   // No coarse warm-up for lambda0 >= 8: what settles slowly there is the exosphere, where the copies of a
   // split molecule would stay together (they rarely collide) and add no information.
@@ -93,7 +94,7 @@ NLOHMANN_JSON_SERIALIZE_ENUM(CollisionModel, {{CollisionModel::hard_sphere, "hs"
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunConfig, lambda0, kn0, r1, collisions, model, omega, alpha,
                                    particles_per_cell, step_factor, cell_factor, subcells, step_levels, batch_time,
                                    min_batches, max_batches, target_error, max_time, min_transient, max_transient,
-                                   min_fine_time, vdf_radii, escape_probes, probe_depth, initial_state, warmup_split, seed, threads)
+                                   min_fine_time, vdf_radii, escape_probes, probe_depth, probe_energy_split, initial_state, warmup_split, seed, threads)
 
 nlohmann::json RunConfig::to_json() const { return *this; }
 
@@ -106,6 +107,7 @@ RunConfig RunConfig::from_json(const nlohmann::json& j) {
   if (!with.contains("min_transient")) with["min_transient"] = 0.0;
   if (!with.contains("escape_probes")) with["escape_probes"] = 0;
   if (!with.contains("probe_depth")) with["probe_depth"] = RunConfig{}.probe_depth;
+  if (!with.contains("probe_energy_split")) with["probe_energy_split"] = 0.0;
   if (!with.contains("min_fine_time")) with["min_fine_time"] = with.value("warmup_split", 1) > 1 ? 10.0 : 0.0;
   return with.get<RunConfig>();
 }

@@ -46,6 +46,7 @@ struct RunConfig {
   // escape is rare. 0 = off (the count of real escapes at R1 is the estimate).
   int escape_probes = 0;           // probes per crossing
   double probe_depth = 0.25;       // l / H at the launch radius
+  double probe_energy_split = 0;   // K: probes of positive energy split e^K times more than those K kT below (0: off)
   // Start: "empty" (evaporation into vacuum, the paper's start), "barometric" (isothermal hydrostatic gas
   // at T0 below the barometric exobase: bound atmospheres settle far sooner), or "auto" (barometric for
   // lambda0 >= 3, where the gas is bound, else empty).

@@ -102,7 +102,8 @@ Simulation::Simulation(RunConfig config)
   team_ = std::make_unique<ThreadTeam>(config_.threads);
   for (int t = 0; t < config_.threads; ++t) streams_.push_back(make_stream(config_.seed, static_cast<std::uint64_t>(t) + 1));
   source_stream_ = make_stream(config_.seed, 0);
-  probes_ = EscapeProbes(config_.escape_probes, config_.collisions, config_.threads, config_.seed);
+  probes_ = EscapeProbes(config_.escape_probes, config_.probe_energy_split, config_.collisions, config_.threads,
+                         config_.seed);
   build_initial_mesh();
   // Weight: `particles_per_cell` simulated molecules in the first cell at the reference density n0
   // (warmup_split times fewer until the warm-up ends).
@@ -719,9 +720,13 @@ ProgressInfo Simulation::progress_info() const {
   if (phase_ == Phase::transient) return {phase_, time_, verdict_.phi, 0, -1, parts_.size(), escaped_};
   const auto nb = static_cast<int>(phi_batches_.values.size());
   const double phi = phi_batches_.mean(), err = phi_batches_.standard_error();
-  const double fraction = nb >= config_.min_batches && phi > 0 && std::isfinite(err)
-                              ? std::min(1.0, std::pow(config_.target_error * phi / err, 2))
-                              : static_cast<double>(nb) / config_.min_batches;
+  // Before min_batches the batches done; then the error's way to the target (it falls as 1/sqrt(batches)),
+  // unknown while no escape has been scored (a rare escape: Phi = 0 for hundreds of R0/C0 at lambda0 = 20).
+  double fraction = -1;
+  if (nb < config_.min_batches)
+    fraction = static_cast<double>(nb) / config_.min_batches;
+  else if (phi > 0 && std::isfinite(err))
+    fraction = std::min(1.0, std::pow(config_.target_error * phi / err, 2));
   return {phase_, time_, phi, nb >= 2 ? err : 0.0, fraction, parts_.size(), escaped_};
 }
 
