@@ -258,6 +258,13 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     }
     return collided;
   };
+  // A copy that collided goes on alone, from the stack. With the energy window it meets the window at once (its
+  // energy changed; most lose theirs and are rouletted before they take memory: a split record near the
+  // exobase can hold ~10^8 copies).
+  const auto set_aside = [&](Probe& q, std::uint32_t c) {
+    q.collided = true;
+    if (energy_split_ == 0 || window(q, c, rng, tally)) stack.push_back(q);
+  };
   // The collisions of one gas step in cell c, as NTC gives them to one molecule more there: each copy is in
   // Poisson(density * bound * dt) candidate pairs, each colliding with probability sigma g / bound. Copies that
   // collide go on alone (the last one as p itself).
@@ -277,8 +284,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
         p = q;
         return;
       }
-      q.collided = true;
-      stack.push_back(q);
+      set_aside(q, c);
     }
     p.copies = left;
   };
@@ -363,8 +369,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
           const double dk = density(ck);
           if (dk > 0 && take_pairs(at, ck, pairs_given_one(mean, none), bound * dmax / dk)) {
             at.age += static_cast<double>(k) * step;
-            at.collided = true;  // its move of step k is next
-            stack.push_back(at);
+            set_aside(at, ck);  // its move of step k is next
             break;
           }
           gone = false;
