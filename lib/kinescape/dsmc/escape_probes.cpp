@@ -62,7 +62,6 @@ void EscapeProbes::place(const Profile& profile, const ShellMesh& mesh, double l
   while (exobase + 1 < cells && knudsen(exobase) < 1) ++exobase;
   const double n_exo = profile.n[exobase] > 0 ? profile.n[exobase] : INFINITY;
   theta2_ = profile.T[exobase] > 0 ? profile.T[exobase] : 1.0;
-  gm_ = 0.5 * lambda0;
   target_.assign(cells, INFINITY);
   double target = INFINITY;
   for (std::uint32_t c = launch; c < cells; ++c) {
@@ -97,8 +96,8 @@ ProbeTally EscapeProbes::trace(const GasSnapshot& gas, const CollideVss& model, 
   return total;
 }
 
-bool EscapeProbes::window(Probe& p, std::uint32_t c, Engine& rng, ProbeTally& tally) const {
-  const double target = window_weight(c, p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2 - 2 * gm_ / p.r);
+bool EscapeProbes::window(Probe& p, std::uint32_t c, double gm, Engine& rng, ProbeTally& tally) const {
+  const double target = window_weight(c, p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2 - 2 * gm / p.r);
   if (p.weight < 0.5 * target) {  // roulette: each copy survives with probability weight / target, at the target
     p.copies = passing(p.copies, p.weight / target, rng);
     p.weight = target;
@@ -263,7 +262,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
   // exobase can hold ~10^8 copies).
   const auto set_aside = [&](Probe& q, std::uint32_t c) {
     q.collided = true;
-    if (energy_split_ == 0 || window(q, c, rng, tally)) stack.push_back(q);
+    if (energy_split_ == 0 || window(q, c, gm, rng, tally)) stack.push_back(q);
   };
   // The collisions of one gas step in cell c, as NTC gives them to one molecule more there: each copy is in
   // Poisson(density * bound * dt) candidate pairs, each colliding with probability sigma g / bound. Copies that
@@ -390,7 +389,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
   };
   stack.clear();
   Probe first{launch.r, launch.vr, launch.vt1, launch.vt2, 1.0, 0.0, 1, false, max_stretch};
-  if (!window(first, parent_cell, rng, tally)) return;
+  if (!window(first, parent_cell, gm, rng, tally)) return;
   tally.launches += 1;
   stack.push_back(first);
   while (!stack.empty()) {
@@ -419,7 +418,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
         p.age = 0;
         if ((p.copies = passing(p.copies, 0.5, rng)) == 0) break;
       }
-      if (!window(p, gas.mesh.locate(p.r), rng, tally)) break;
+      if (!window(p, gas.mesh.locate(p.r), gm, rng, tally)) break;
     }
   }
 }

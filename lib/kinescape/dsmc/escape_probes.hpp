@@ -123,9 +123,9 @@ class EscapeProbes {
   /// The weight window's weight in cell c (real molecules per probe; infinite below the launch cell), for a probe
   /// of twice the specific energy e2 (C0^2): the energy window divides it by up to e^K.
   double window_weight(std::uint32_t c, double e2) const {
-    const double kT2 = theta2_;  // 2 kT / m in C0^2, the unit of e2's Boltzmann factor
     if (energy_split_ == 0) return target_[c];
-    return target_[c] * std::exp(-(std::clamp(e2, -energy_split_ * kT2, 0.0) + energy_split_ * kT2) / kT2);
+    const double floor = -energy_split_ * theta2_;  // theta2_ = 2 kT / m, the unit of e2's Boltzmann factor
+    return target_[c] * std::exp(-(std::clamp(e2, floor, 0.0) - floor) / theta2_);
   }
   bool on() const { return probe_weight_ > 0 && radius_ > 0; }
 
@@ -140,7 +140,6 @@ class EscapeProbes {
     for (auto& e : streams_) io.engine(e);
     io.pod(radius_);
     io.pod(theta2_);
-    io.pod(gm_);
     io.vec(target_);
   }
 
@@ -155,15 +154,15 @@ class EscapeProbes {
   };
   void trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, const CollideVss& model,
                  const KeplerMover& mover, Engine& rng, std::vector<Probe>& stack, ProbeTally& tally) const;
-  /// Applies the weight window to probe p in cell c (a roulette or more copies); false if none is left.
-  bool window(Probe& p, std::uint32_t c, Engine& rng, ProbeTally& tally) const;
+  /// Applies the weight window to probe p in cell c, in the field GM (its energy for the energy window): a
+  /// roulette or more copies; false if none is left.
+  bool window(Probe& p, std::uint32_t c, double gm, Engine& rng, ProbeTally& tally) const;
 
   double probe_weight_ = 0;  // the weight window at the exobase
   double energy_split_ = 0;  // the energy window's K (0: none)
   bool collisions_ = true;
   double radius_ = 0;
   double theta2_ = 1;  // T / T0 at the exobase: 2 kT / m in C0^2
-  double gm_ = 0;      // lambda0 / 2
   std::vector<double> target_;        // per cell: the weight window's weight (real molecules per probe)
   std::vector<std::vector<ProbeLaunch>> launches_;
   std::vector<ProbeLaunch> crossings_;       // a step's launches of all threads, in thread order
