@@ -60,7 +60,9 @@ struct BoxRun {
 };
 
 /// Collides a box of molecules for `steps` steps; expected = sum over steps of N(N-1)/2 W dt <sigma g> / V.
-BoxRun run_box(const CollideVss& model, double T, std::size_t n, int steps, std::uint64_t seed) {
+/// A positive `majorant_speed` restarts every step from the majorant sigma_g(majorant_speed) (a new cell's).
+BoxRun run_box(const CollideVss& model, double T, std::size_t n, int steps, std::uint64_t seed,
+               double majorant_speed = 0) {
   Engine rng = make_stream(seed, 1);
   Particles p = maxwellian_box(n, T, rng);
   const std::uint32_t offsets[2] = {0, static_cast<std::uint32_t>(n)};
@@ -68,8 +70,10 @@ BoxRun run_box(const CollideVss& model, double T, std::size_t n, int steps, std:
   NtcState state{model.sigma_g(6.0 * std::sqrt(T))};
   const double weight_dt = 1e-3 / static_cast<double>(n);  // ~ N W dt <sigma g> / 2V ~ a few % collide per step
   BoxRun out;
-  for (int s = 0; s < steps; ++s)
+  for (int s = 0; s < steps; ++s) {
+    if (majorant_speed > 0) state = NtcState{model.sigma_g(majorant_speed)};
     out.collisions += static_cast<double>(collide_cell(model, p, cell, weight_dt, state, rng));
+  }
   out.expected = steps * 0.5 * n * (n - 1.0) * weight_dt * quadrature_mean_sigma_g(model, T);
   return out;
 }
@@ -86,6 +90,22 @@ TEST_CASE("hard-sphere collision rate per volume equals kinetic theory within on
   MESSAGE("HS box: ", box.collisions, " collisions, theory ", box.expected, " (stat. error ", 100 * sigma, "%)");
   CHECK(std::abs(box.collisions / box.expected - 1) < std::max(0.01, 4 * sigma));
   CHECK(sigma < 0.0025);  // the check above is then a real 1% test
+}
+
+TEST_CASE("NTC keeps the collision rate when pairs exceed the majorant") {
+  // A majorant of sigma at half the mean relative speed (1.60 sqrt(T)), reset every step: most candidates
+  // exceed it. Clamping their probability at 1 and raising the majorant mid-step for the candidates left (the
+  // engine before this test) collided 78% too few here (98499 against 451126 at T = 1, same seed); each must
+  // collide sigma g / majorant times in expectation.
+  const CollideVss hs(1 / (std::sqrt(2.0) * 1e-3));
+  for (double T : {1.0, 4.0}) {
+    CAPTURE(T);
+    const BoxRun box = run_box(hs, T, 2000, 400, 11, 0.8 * std::sqrt(T));
+    const double sigma = std::sqrt(box.expected) / box.expected;
+    MESSAGE("HS box, low majorant: ", box.collisions, " collisions, theory ", box.expected);
+    CHECK(std::abs(box.collisions / box.expected - 1) < std::max(0.01, 4 * sigma));
+    CHECK(sigma < 0.005);
+  }
 }
 
 TEST_CASE("VHS and VSS collision rates follow <sigma g> ~ T^(1 - omega)") {

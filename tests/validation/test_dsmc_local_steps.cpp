@@ -1,6 +1,6 @@
 // Cell-local time steps (--step-levels) against one global step: the escape rate and the density profile
 // agree within their errors where the gas flows out (lambda0 = 0), in the transition (3) and where it is
-// bound (10). Each side is 3 independent runs (seeds 5, 6, 7) combined by the replica rule (io/replicas):
+// bound (10). Each side is 3 independent runs (seeds 5, 6, 7; 6 at lambda0 = 3) combined by the replica rule (io/replicas):
 // a single run's batch errors of n(r) miss slow fluctuations of the outer gas, which spans only a transit
 // or two of sampling (measured: one local-steps run 4% high at r = 3.5 against a 0.8% batch error, its
 // replicas within 0.6%). Bound: 3 combined errors; the profiles are compared at fixed radii, log-linearly
@@ -64,11 +64,12 @@ struct Ensemble {
   double particle_steps = 0;
 };
 
-Ensemble ensemble(double lambda0, double kn0, double r1, double target, int levels, const std::vector<double>& radii) {
+Ensemble ensemble(double lambda0, double kn0, double r1, double target, int levels, const std::vector<double>& radii,
+                  const std::vector<std::uint64_t>& seeds) {
   std::vector<double> phi, phi_err;
   std::vector<std::vector<double>> n(radii.size()), n_err(radii.size());
   Ensemble e;
-  for (std::uint64_t seed : {5, 6, 7}) {
+  for (std::uint64_t seed : seeds) {
     const Result r = run(lambda0, kn0, r1, target, levels, seed);
     REQUIRE(r.summary.steady);
     phi.push_back(r.summary.phi);
@@ -86,8 +87,10 @@ Ensemble ensemble(double lambda0, double kn0, double r1, double target, int leve
   return e;
 }
 
-void compare(double lambda0, double kn0, double r1, double target, const std::vector<double>& radii) {
-  const Ensemble one = ensemble(lambda0, kn0, r1, target, 1, radii), local = ensemble(lambda0, kn0, r1, target, 8, radii);
+void compare(double lambda0, double kn0, double r1, double target, const std::vector<double>& radii,
+             const std::vector<std::uint64_t>& seeds = {5, 6, 7}) {
+  const Ensemble one = ensemble(lambda0, kn0, r1, target, 1, radii, seeds),
+                 local = ensemble(lambda0, kn0, r1, target, 8, radii, seeds);
   CHECK(local.levels_used > 1);  // the comparison must exercise the levels
   MESSAGE("lambda0 = ", lambda0, ": Phi/Phi00 one step ", one.phi.mean, " +- ", one.phi.err, ", ", local.levels_used,
           " levels ", local.phi.mean, " +- ", local.phi.err, " (", one.particle_steps / local.particle_steps,
@@ -104,5 +107,13 @@ void compare(double lambda0, double kn0, double r1, double target, const std::ve
 }  // namespace
 
 TEST_CASE("local steps: lambda0 = 0, Kn0 = 0.01 (outflow)") { compare(0, 0.01, 5, 0.006, {1.2, 2, 3.5}); }
-TEST_CASE("local steps: lambda0 = 3, Kn0 = 0.03 (transition)") { compare(3, 0.03, 6, 0.04, {1.2, 2, 4}); }
+// Six seeds a side at lambda0 = 3: its runs scatter most (a local-steps run's n(4) by 3.8%, a one-step run's by 2%),
+// and three seeds' scatter is too rough an error: after session 16's NTC change gave every run a new random
+// history, seeds 5-7 differed by 3.45 combined errors at r = 4 (0.0390 against 0.0421), where 24 seeds a side show
+// no difference (`kinescape run --lambda0 3 --kn0 0.03 --r1 6 --target-error 0.04 --step-levels L --min-transient
+// 200 --threads 1 --seed S`, L = 1 and 8, S = 5..28: n(4) 0.03973 +- 0.00016 against 0.04002 +- 0.00031, Phi/Phi00
+// 0.1734 +- 0.0011 against 0.1763 +- 0.0019).
+TEST_CASE("local steps: lambda0 = 3, Kn0 = 0.03 (transition)") {
+  compare(3, 0.03, 6, 0.04, {1.2, 2, 4}, {5, 6, 7, 8, 9, 10});
+}
 TEST_CASE("local steps: lambda0 = 10, Kn0 = 0.03 (bound)") { compare(10, 0.03, 6, 0.08, {1.05, 1.3, 2.5}); }

@@ -73,7 +73,8 @@ std::uint64_t collide_cell(const CollideVss& model, Particles& p, const Collisio
                            NtcState& state, Engine& rng, double* separation) {
   const std::uint32_t count = cell.end - cell.begin;
   if (count < 2) return 0;
-  const double candidates = 0.5 * count * (count - 1.0) * weight_dt * state.sigma_g_max / cell.volume + state.carry;
+  const double majorant = state.sigma_g_max;
+  const double candidates = 0.5 * count * (count - 1.0) * weight_dt * majorant / cell.volume + state.carry;
   const auto pairs = static_cast<std::uint64_t>(candidates);
   state.carry = candidates - static_cast<double>(pairs);
   const double sub_scale = cell.subcells / (cell.hi - cell.lo);
@@ -92,18 +93,37 @@ std::uint64_t collide_cell(const CollideVss& model, Particles& p, const Collisio
     }
     double gr = p.vr[i] - p.vr[j], g1 = p.vt1[i] - p.vt1[j], g2 = p.vt2[i] - p.vt2[j];
     const double sg = model.sigma_g(std::sqrt(gr * gr + g1 * g1 + g2 * g2));
-    if (sg > state.sigma_g_max) state.sigma_g_max = sg;
-    if (uniform_open(rng) * state.sigma_g_max >= sg) continue;
-    const double cr = 0.5 * (p.vr[i] + p.vr[j]), c1 = 0.5 * (p.vt1[i] + p.vt1[j]), c2 = 0.5 * (p.vt2[i] + p.vt2[j]);
-    model.scatter(gr, g1, g2, rng);
-    p.vr[i] = cr + 0.5 * gr;
-    p.vt1[i] = c1 + 0.5 * g1;
-    p.vt2[i] = c2 + 0.5 * g2;
-    p.vr[j] = cr - 0.5 * gr;
-    p.vt1[j] = c1 - 0.5 * g1;
-    p.vt2[j] = c2 - 0.5 * g2;
-    ++collisions;
-    if (separation) *separation += std::abs(p.r[i] - p.r[j]);
+    // The pair's expected collisions are sg / majorant, the majorant that set this step's candidates. Above
+    // it (rare once the running max has settled) the pair collides floor(p) times and once more with
+    // probability frac(p): clamping p at 1, or raising the majorant mid-step for the candidates left, would
+    // lose collisions of exactly the fast pairs that feed the escaping tail. The raised max serves from the
+    // next step.
+    int times = 1;
+    if (sg > majorant) {
+      const double expected = sg / majorant;
+      times = static_cast<int>(expected);
+      times += uniform_open(rng) < expected - times;
+      state.sigma_g_max = std::max(state.sigma_g_max, sg);
+    } else if (uniform_open(rng) * majorant >= sg) {
+      continue;
+    }
+    for (int k = 0; k < times; ++k) {
+      if (k > 0) {  // again, from the velocities the last collision left
+        gr = p.vr[i] - p.vr[j];
+        g1 = p.vt1[i] - p.vt1[j];
+        g2 = p.vt2[i] - p.vt2[j];
+      }
+      const double cr = 0.5 * (p.vr[i] + p.vr[j]), c1 = 0.5 * (p.vt1[i] + p.vt1[j]), c2 = 0.5 * (p.vt2[i] + p.vt2[j]);
+      model.scatter(gr, g1, g2, rng);
+      p.vr[i] = cr + 0.5 * gr;
+      p.vt1[i] = c1 + 0.5 * g1;
+      p.vt2[i] = c2 + 0.5 * g2;
+      p.vr[j] = cr - 0.5 * gr;
+      p.vt1[j] = c1 - 0.5 * g1;
+      p.vt2[j] = c2 - 0.5 * g2;
+      ++collisions;
+      if (separation) *separation += std::abs(p.r[i] - p.r[j]);
+    }
   }
   return collisions;
 }

@@ -63,7 +63,8 @@ struct NtcState {
 };
 
 /// Bird's no-time-counter scheme (1994, sec. 11.1) in one cell for a step: N (N-1) W (sigma g)_max dt / (2V)
-/// candidate pairs, each accepted with probability sigma g / (sigma g)_max. The first molecule is
+/// candidate pairs, each colliding sigma g / (sigma g)_max times in expectation (accepted with that probability;
+/// above the majorant, more than once), so the rate is exact whatever the majorant. The first molecule is
 /// uniform in the cell, its partner uniform in its sub-cell (or a radial neighbour when alone there).
 /// Returns the number of collisions; adds the partners' radial separations to *separation if given.
 std::uint64_t collide_cell(const CollideVss& model, Particles& p, const CollisionCell& cell, double weight_dt,

@@ -246,13 +246,27 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
       if (skip == 1 && j >= parent) ++j;
       double gr = q.vr - m.vr[j], g1 = q.v1 - m.vt1[j], g2 = q.v2 - m.vt2[j];
       const double sg = model.sigma_g(std::sqrt(gr * gr + g1 * g1 + g2 * g2));
-      if (sg > bound) tally.clamped += 1;  // sigma g above the majorant (counted)
-      if (uniform_open(rng) * bound >= sg) continue;
-      const double cr = 0.5 * (q.vr + m.vr[j]), c1 = 0.5 * (q.v1 + m.vt1[j]), c2 = 0.5 * (q.v2 + m.vt2[j]);
-      model.scatter(gr, g1, g2, rng);
-      q.vr = cr + 0.5 * gr;
-      q.v1 = c1 + 0.5 * g1;
-      q.v2 = c2 + 0.5 * g2;
+      int times = 1;  // sigma g / bound collisions in expectation, as collide_cell
+      if (sg > bound) {
+        tally.clamped += 1;
+        const double expected = sg / bound;
+        times = static_cast<int>(expected);
+        times += uniform_open(rng) < expected - times;
+      } else if (uniform_open(rng) * bound >= sg) {
+        continue;
+      }
+      for (int t = 0; t < times; ++t) {
+        if (t > 0) {
+          gr = q.vr - m.vr[j];
+          g1 = q.v1 - m.vt1[j];
+          g2 = q.v2 - m.vt2[j];
+        }
+        const double cr = 0.5 * (q.vr + m.vr[j]), c1 = 0.5 * (q.v1 + m.vt1[j]), c2 = 0.5 * (q.v2 + m.vt2[j]);
+        model.scatter(gr, g1, g2, rng);
+        q.vr = cr + 0.5 * gr;
+        q.v1 = c1 + 0.5 * g1;
+        q.v2 = c2 + 0.5 * g2;
+      }
       collided = true;
     }
     return collided;

@@ -79,7 +79,7 @@ struct ProbeTally {
   double launches = 0, escapes = 0, steps = 0;  // crossings traced, probes escaped, probe steps taken
   double splits = 0;     // probes created by splitting
   double aged = 0;       // roulettes played on probes older than max_life
-  double clamped = 0;    // collision tests whose probability exceeded 1 (taken as 1: too few collisions)
+  double clamped = 0;    // collision tests above the majorant (sigma g / bound > 1 collisions in expectation)
   double stretched = 0;  // gas steps flown in quiet stretches that end between r_b and R1 (one probe step each)
   double score2 = 0;     // sum over launches of the squared score: the probes' own variance, were the gas frozen
   void add(const ProbeTally& o);
