@@ -91,28 +91,12 @@ std::uint64_t collide_cell(const CollideVss& model, Particles& p, const Collisio
     } else {
       j = (i + 1 < cell.end && (i == cell.begin || uniform_open(rng) < 0.5)) ? i + 1 : i - 1;
     }
-    double gr = p.vr[i] - p.vr[j], g1 = p.vt1[i] - p.vt1[j], g2 = p.vt2[i] - p.vt2[j];
-    const double sg = model.sigma_g(std::sqrt(gr * gr + g1 * g1 + g2 * g2));
-    // The pair's expected collisions are sg / majorant, the majorant that set this step's candidates. Above
-    // it (rare once the running max has settled) the pair collides floor(p) times and once more with
-    // probability frac(p): clamping p at 1, or raising the majorant mid-step for the candidates left, would
-    // lose collisions of exactly the fast pairs that feed the escaping tail. The raised max serves from the
-    // next step.
-    int times = 1;
-    if (sg > majorant) {
-      const double expected = sg / majorant;
-      times = static_cast<int>(expected);
-      times += uniform_open(rng) < expected - times;
-      state.sigma_g_max = std::max(state.sigma_g_max, sg);
-    } else if (uniform_open(rng) * majorant >= sg) {
-      continue;
-    }
-    for (int k = 0; k < times; ++k) {
-      if (k > 0) {  // again, from the velocities the last collision left
-        gr = p.vr[i] - p.vr[j];
-        g1 = p.vt1[i] - p.vt1[j];
-        g2 = p.vt2[i] - p.vt2[j];
-      }
+    const double dr = p.vr[i] - p.vr[j], d1 = p.vt1[i] - p.vt1[j], d2 = p.vt2[i] - p.vt2[j];
+    const double sg = model.sigma_g(std::sqrt(dr * dr + d1 * d1 + d2 * d2));
+    // The raised max serves from the next step: this step's candidates were counted with `majorant`.
+    if (sg > majorant) state.sigma_g_max = std::max(state.sigma_g_max, sg);
+    for (int k = ntc_collisions(sg, majorant, rng); k > 0; --k) {
+      double gr = p.vr[i] - p.vr[j], g1 = p.vt1[i] - p.vt1[j], g2 = p.vt2[i] - p.vt2[j];
       const double cr = 0.5 * (p.vr[i] + p.vr[j]), c1 = 0.5 * (p.vt1[i] + p.vt1[j]), c2 = 0.5 * (p.vt2[i] + p.vt2[j]);
       model.scatter(gr, g1, g2, rng);
       p.vr[i] = cr + 0.5 * gr;

@@ -62,6 +62,17 @@ struct NtcState {
   double carry = 0;    // fractional candidate pair carried over
 };
 
+/// How many times a candidate pair of `sigma_g` collides against the `majorant` that set the step's candidates:
+/// sigma_g / majorant in expectation. Below the majorant an acceptance test (0 or 1); above it (rare once a
+/// cell's running max has settled) floor plus a Bernoulli draw of the fraction: clamping at 1 would lose
+/// collisions of exactly the fast pairs that feed the escaping tail.
+inline int ntc_collisions(double sigma_g, double majorant, Engine& rng) {
+  if (sigma_g <= majorant) return uniform_open(rng) * majorant >= sigma_g ? 0 : 1;
+  const double expected = sigma_g / majorant;
+  const int times = static_cast<int>(expected);
+  return times + (uniform_open(rng) < expected - times ? 1 : 0);
+}
+
 /// Bird's no-time-counter scheme (1994, sec. 11.1) in one cell for a step: N (N-1) W (sigma g)_max dt / (2V)
 /// candidate pairs, each colliding sigma g / (sigma g)_max times in expectation (accepted with that probability;
 /// above the majorant, more than once), so the rate is exact whatever the majorant. The first molecule is

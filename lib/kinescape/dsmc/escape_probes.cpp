@@ -244,23 +244,13 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     for (std::uint64_t k = 0; k < pairs; ++k) {
       std::uint32_t j = from + static_cast<std::uint32_t>(uniform_open(rng) * (to - from - skip));
       if (skip == 1 && j >= parent) ++j;
-      double gr = q.vr - m.vr[j], g1 = q.v1 - m.vt1[j], g2 = q.v2 - m.vt2[j];
-      const double sg = model.sigma_g(std::sqrt(gr * gr + g1 * g1 + g2 * g2));
-      int times = 1;  // sigma g / bound collisions in expectation, as collide_cell
-      if (sg > bound) {
-        tally.clamped += 1;
-        const double expected = sg / bound;
-        times = static_cast<int>(expected);
-        times += uniform_open(rng) < expected - times;
-      } else if (uniform_open(rng) * bound >= sg) {
-        continue;
-      }
-      for (int t = 0; t < times; ++t) {
-        if (t > 0) {
-          gr = q.vr - m.vr[j];
-          g1 = q.v1 - m.vt1[j];
-          g2 = q.v2 - m.vt2[j];
-        }
+      const double dr = q.vr - m.vr[j], d1 = q.v1 - m.vt1[j], d2 = q.v2 - m.vt2[j];
+      const double sg = model.sigma_g(std::sqrt(dr * dr + d1 * d1 + d2 * d2));
+      if (sg > bound) tally.clamped += 1;
+      const int times = ntc_collisions(sg, bound, rng);  // as collide_cell's
+      if (times == 0) continue;
+      for (int k = 0; k < times; ++k) {
+        double gr = q.vr - m.vr[j], g1 = q.v1 - m.vt1[j], g2 = q.v2 - m.vt2[j];
         const double cr = 0.5 * (q.vr + m.vr[j]), c1 = 0.5 * (q.v1 + m.vt1[j]), c2 = 0.5 * (q.v2 + m.vt2[j]);
         model.scatter(gr, g1, g2, rng);
         q.vr = cr + 0.5 * gr;
