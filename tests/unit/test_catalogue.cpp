@@ -137,6 +137,24 @@ TEST_CASE("an unknown body name lists the catalogue's names") {
   }
 }
 
+TEST_CASE("a body's name finds its one case, and a body with several cases asks for one") {
+  const auto renamed = [](const std::string& name) {
+    std::string t = complete_case;
+    return t.replace(t.find("[pluto-like]"), 12, "[" + name + "]");
+  };
+  const auto cases = parse(renamed("pluto-q0") + renamed("pluto-hot") + renamed("titan-n2"));
+  CHECK(find_body(cases, "titan").name == "titan-n2");
+  CHECK(find_body(cases, "pluto-hot").name == "pluto-hot");
+  try {
+    find_body(cases, "pluto");
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()) == "body 'pluto' has 2 cases (pluto-q0, pluto-hot): give one");
+  }
+  CHECK_THROWS_AS(find_body(cases, "titan-n"), InputError);  // not a body's whole name
+  CHECK_THROWS_AS(find_body(cases, ""), InputError);
+}
+
 TEST_CASE("the committed catalogue: every case complete, sourced and physical") {
   const auto& cases = committed();
   CHECK(body_names(cases) == "pluto-q0, pluto-solar-medium, early-earth-o, titan-n2, comet-like");

@@ -82,8 +82,9 @@ TEST_CASE("a profile collisional up to R1 leaves the probes off") {
 
 TEST_CASE("without collisions every probe with positive energy escapes and no other, its thin-gas flight merged") {
   // With the energy window too: it splits an unbound probe at its launch and never roulettes it (its energy
-  // stays, and the height window only falls outward), so its copies' weights still add up to exactly 1.
-  for (const double K : {0.0, 8.0}) {
+  // stays, and the height window only falls outward), so its copies' weights still add up to exactly 1. At
+  // K = 16 an unbound probe wants ~10^8 copies: the launch's copy budget cuts the split, the weights still add up.
+  for (const double K : {0.0, 8.0, 16.0}) {
     CAPTURE(K);
     const ShellMesh mesh = uniform_mesh();
     EscapeProbes probes(8, K, false, 1, 1);
@@ -116,5 +117,7 @@ TEST_CASE("without collisions every probe with positive energy escapes and no ot
     // included): step by step they would take over 100 moves each.
     CHECK(tally.steps < 16 * launched);
     CHECK(tally.stretched > 2000);
+    CHECK(tally.most_splits <= static_cast<double>(EscapeProbes::max_launch_copies));
+    CHECK((tally.split_cut > 0) == (K == 16));
   }
 }

@@ -164,6 +164,18 @@ std::string body_names(const std::vector<BodyCase>& catalogue) {
 const BodyCase& find_body(const std::vector<BodyCase>& catalogue, std::string_view name) {
   for (const auto& b : catalogue)
     if (b.name == name) return b;
+  // A body's name alone ("titan") names its one case ("titan-n2"); with several cases the user picks.
+  const std::string stem = std::string(name) + "-";
+  std::vector<const BodyCase*> cases;
+  for (const auto& b : catalogue)
+    if (!name.empty() && b.name.starts_with(stem)) cases.push_back(&b);
+  if (cases.size() == 1) return *cases.front();
+  if (cases.size() > 1) {
+    std::string names;
+    for (const BodyCase* b : cases) names += (names.empty() ? "" : ", ") + b->name;
+    throw InputError("body '" + std::string(name) + "' has " + std::to_string(cases.size()) + " cases (" + names +
+                     "): give one");
+  }
   throw InputError("unknown body '" + std::string(name) + "' (accepted: " + body_names(catalogue) + ")");
 }
 

@@ -46,7 +46,8 @@ std::vector<BodyCase> parse_catalogue(std::istream& in, const std::string& sourc
 /// Reads and parses the catalogue file at path (InputError when it cannot be read).
 std::vector<BodyCase> read_catalogue(const std::string& path);
 
-/// The case called name (exact match); unknown name -> InputError listing the names.
+/// The case called name, or the one case of the body called name (names "<body>-<case>": "titan" finds
+/// "titan-n2"); unknown name, or a body with several cases -> InputError listing the names.
 const BodyCase& find_body(const std::vector<BodyCase>& catalogue, std::string_view name);
 
 /// The case names, comma-separated.

@@ -15,7 +15,7 @@ namespace kinescape::dsmc {
 
 namespace {
 
-constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '0', '9'};
+constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '1', '0'};
 
 class Writer {
  public:

@@ -27,6 +27,8 @@ void ProbeTally::add(const ProbeTally& o) {
   escapes += o.escapes;
   steps += o.steps;
   splits += o.splits;
+  split_cut += o.split_cut;
+  most_splits = std::max(most_splits, o.most_splits);
   aged += o.aged;
   clamped += o.clamped;
   stretched += o.stretched;
@@ -85,10 +87,11 @@ ProbeTally EscapeProbes::trace(const GasSnapshot& gas, const CollideVss& model, 
   team.run([&](int t) {
     const auto k = static_cast<std::size_t>(t);
     for (std::size_t i = k; i < crossings_.size(); i += T) {
-      const double before = part[k].score;
+      const double before = part[k].score, splits_before = part[k].splits;
       trace_one(crossings_[i], gas, model, mover, streams_[k], stacks_[k], part[k]);
       const double score = part[k].score - before;
       part[k].score2 += score * score;
+      part[k].most_splits = std::max(part[k].most_splits, part[k].splits - splits_before);
     }
   });
   ProbeTally total;
@@ -96,15 +99,19 @@ ProbeTally EscapeProbes::trace(const GasSnapshot& gas, const CollideVss& model, 
   return total;
 }
 
-bool EscapeProbes::window(Probe& p, std::uint32_t c, double gm, Engine& rng, ProbeTally& tally) const {
+bool EscapeProbes::window(Probe& p, std::uint32_t c, double gm, std::uint64_t& spare, Engine& rng,
+                          ProbeTally& tally) const {
   const double target = window_weight(c, p.vr * p.vr + p.v1 * p.v1 + p.v2 * p.v2 - 2 * gm / p.r);
   if (p.weight < 0.5 * target) {  // roulette: each copy survives with probability weight / target, at the target
     p.copies = passing(p.copies, p.weight / target, rng);
     p.weight = target;
-  } else if (p.weight > 2 * target) {  // split: more copies, each of about the target weight
-    const double factor = std::min(std::floor(p.weight / target), static_cast<double>(max_copies / p.copies));
+  } else if (p.weight > 2 * target) {  // split: more copies, each of about the target weight (within the budget)
+    const double wanted = std::floor(p.weight / target);
+    const double factor = std::min(wanted, static_cast<double>(1 + spare / p.copies));
+    if (factor < wanted) tally.split_cut += 1;
     if (factor >= 2) {
       const auto f = static_cast<std::uint64_t>(factor);
+      spare -= p.copies * (f - 1);
       tally.splits += static_cast<double>(p.copies * (f - 1));
       p.copies *= f;
       p.weight /= factor;
@@ -125,6 +132,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     tally.escapes += 1;
     return;
   }
+  std::uint64_t spare = max_launch_copies;  // copies this launch may still make by splitting
   const std::uint32_t S = gas.subcells;
   const Particles& m = gas.molecules;
   const double gm = mover.gm;
@@ -244,19 +252,30 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     for (std::uint64_t k = 0; k < pairs; ++k) {
       std::uint32_t j = from + static_cast<std::uint32_t>(uniform_open(rng) * (to - from - skip));
       if (skip == 1 && j >= parent) ++j;
-      const double dr = q.vr - m.vr[j], d1 = q.v1 - m.vt1[j], d2 = q.v2 - m.vt2[j];
+      // The partner of its last collision as that collision left it (the snapshot still holds its velocity before).
+      const bool again = j == q.partner;
+      double wr = again ? q.partner_vr : m.vr[j], w1 = again ? q.partner_v1 : m.vt1[j];
+      double w2 = again ? q.partner_v2 : m.vt2[j];
+      const double dr = q.vr - wr, d1 = q.v1 - w1, d2 = q.v2 - w2;
       const double sg = model.sigma_g(std::sqrt(dr * dr + d1 * d1 + d2 * d2));
       if (sg > bound) tally.clamped += 1;
       const int times = ntc_collisions(sg, bound, rng);  // as collide_cell's
       if (times == 0) continue;
       for (int k = 0; k < times; ++k) {
-        double gr = q.vr - m.vr[j], g1 = q.v1 - m.vt1[j], g2 = q.v2 - m.vt2[j];
-        const double cr = 0.5 * (q.vr + m.vr[j]), c1 = 0.5 * (q.v1 + m.vt1[j]), c2 = 0.5 * (q.v2 + m.vt2[j]);
+        double gr = q.vr - wr, g1 = q.v1 - w1, g2 = q.v2 - w2;
+        const double cr = 0.5 * (q.vr + wr), c1 = 0.5 * (q.v1 + w1), c2 = 0.5 * (q.v2 + w2);
         model.scatter(gr, g1, g2, rng);
         q.vr = cr + 0.5 * gr;
         q.v1 = c1 + 0.5 * g1;
         q.v2 = c2 + 0.5 * g2;
+        wr = cr - 0.5 * gr;
+        w1 = c1 - 0.5 * g1;
+        w2 = c2 - 0.5 * g2;
       }
+      q.partner = j;
+      q.partner_vr = wr;
+      q.partner_v1 = w1;
+      q.partner_v2 = w2;
       collided = true;
     }
     return collided;
@@ -266,7 +285,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
   // exobase can hold ~10^8 copies).
   const auto set_aside = [&](Probe& q, std::uint32_t c) {
     q.collided = true;
-    if (energy_split_ == 0 || window(q, c, gm, rng, tally)) stack.push_back(q);
+    if (energy_split_ == 0 || window(q, c, gm, spare, rng, tally)) stack.push_back(q);
   };
   // The collisions of one gas step in cell c, as NTC gives them to one molecule more there: each copy is in
   // Poisson(density * bound * dt) candidate pairs, each colliding with probability sigma g / bound. Copies that
@@ -392,8 +411,8 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
     return 0;
   };
   stack.clear();
-  Probe first{launch.r, launch.vr, launch.vt1, launch.vt2, 1.0, 0.0, 1, false, max_stretch};
-  if (!window(first, parent_cell, gm, rng, tally)) return;
+  Probe first{launch.r, launch.vr, launch.vt1, launch.vt2, 1.0, 0.0, 1, false, max_stretch, UINT32_MAX, 0, 0, 0};
+  if (!window(first, parent_cell, gm, spare, rng, tally)) return;
   tally.launches += 1;
   stack.push_back(first);
   while (!stack.empty()) {
@@ -422,7 +441,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
         p.age = 0;
         if ((p.copies = passing(p.copies, 0.5, rng)) == 0) break;
       }
-      if (!window(p, gas.mesh.locate(p.r), gm, rng, tally)) break;
+      if (!window(p, gas.mesh.locate(p.r), gm, spare, rng, tally)) break;
     }
   }
 }

@@ -23,7 +23,9 @@
 // on alone, so a copy costs nothing until its history departs from the others'. The window follows height,
 // not energy: escape starts near the exobase, where a collision energizes a molecule that then flies out, and
 // a split after the last collision would only make copies that fly together. A probe older than max_life
-// survives a roulette of 1/2 (weight doubled, age reset). Splitting and roulette keep every expectation.
+// survives a roulette of 1/2 (weight doubled, age reset). Splitting and roulette keep every expectation, whatever
+// the number of copies a split makes: so a launch's splits are cut to a budget of copies (max_launch_copies), which
+// bounds the work one crossing can take.
 //
 // Energy window (optional, for rare escape): the weight window's weight is also divided by exp((e - e_lo) / kT)
 // for a probe's specific energy e between e_lo = -K kT and 0 (kT of the exobase; none below e_lo, e^K at and
@@ -52,7 +54,13 @@
 //
 // The snapshot stands for the steady gas: a probe sees one instant's fluctuations along its whole path where a
 // real molecule sees them change as it flies (second order in the fluctuations; four times the molecules per
-// cell changed nothing measurable, paper.md "Escape probes").
+// cell changed nothing measurable at lambda0 <= 15, paper.md "Escape probes"). The partners keep their
+// velocities, but the partner of a probe's last collision is met again as that collision left it (momentum and
+// energy conserved in the pair), as in the gas. Without that, one molecule alone in a thin cell (at lambda0 = 20 a
+// satellite at r = 1.4 R0, the only molecule above 1.3 R0) kicked probe after probe onto orbits through its cell
+// and kicked them again, unchanged, on every pass: an energy source the gas does not have (the probes read 2.2
+// times the real count), and a population of long-lived copies whose tracing outlasted a 44 min batch (paper.md,
+// session 17).
 #include "kinescape/dsmc/collide_vss.hpp"
 #include "kinescape/dsmc/kepler_mover.hpp"
 #include "kinescape/dsmc/particles.hpp"
@@ -78,6 +86,8 @@ struct ProbeTally {
   double score = 0, energy = 0;  // sum of escaped probe weights, and of weight x twice the specific energy
   double launches = 0, escapes = 0, steps = 0;  // crossings traced, probes escaped, probe steps taken
   double splits = 0;     // probes created by splitting
+  double split_cut = 0;  // splits cut short by a launch's copy budget (max_launch_copies)
+  double most_splits = 0;  // the most probes one launch created by splitting (a maximum, not a sum)
   double aged = 0;       // roulettes played on probes older than max_life
   double clamped = 0;    // collision tests above the majorant (sigma g / bound > 1 collisions in expectation)
   double stretched = 0;  // gas steps flown in quiet stretches that end between r_b and R1 (one probe step each)
@@ -102,7 +112,11 @@ class EscapeProbes {
   /// Age (R0/C0) at which a probe plays a roulette: bound probes rise and fall back within a few R0/C0; only a
   /// probe put on an orbit that never dips below r_b (a satellite orbit, reached through collisions) lives longer.
   static constexpr double max_life = 100;
-  static constexpr std::uint64_t max_copies = std::uint64_t{1} << 48;  // identical copies in one record, at most
+  /// Probes one launch may create by splitting, at most: a split that would pass it makes fewer copies of more
+  /// weight (still unbiased). It bounds a launch's work, which grows with its copies wherever they collide: with
+  /// the energy window a probe raised to zero energy wants e^K copies (8.9e6 at K = 16, where one launch's
+  /// tracing outlasted a 44 min batch, paper.md).
+  static constexpr std::uint64_t max_launch_copies = std::uint64_t{1} << 16;
   /// A quiet stretch holds at most about this many candidate pairs per copy (where more, the probe takes one step).
   static constexpr double quiet_candidates = 0.5;
   static constexpr std::uint64_t max_stretch = std::uint64_t{1} << 20;  // gas steps in one stretch, at most
@@ -151,12 +165,15 @@ class EscapeProbes {
     std::uint64_t copies;
     bool collided;
     std::uint64_t reach;  // the longest quiet stretch to try next (4x one that fit; 1/16 of the first try when none did)
+    std::uint32_t partner;  // the molecule of its last collision (UINT32_MAX: none yet), and its velocity after it
+    double partner_vr, partner_v1, partner_v2;
   };
   void trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, const CollideVss& model,
                  const KeplerMover& mover, Engine& rng, std::vector<Probe>& stack, ProbeTally& tally) const;
   /// Applies the weight window to probe p in cell c, in the field GM (its energy for the energy window): a
-  /// roulette or more copies; false if none is left.
-  bool window(Probe& p, std::uint32_t c, double gm, Engine& rng, ProbeTally& tally) const;
+  /// roulette or more copies, no more than `spare` (the launch's copies still to make, reduced by those made);
+  /// false if none is left.
+  bool window(Probe& p, std::uint32_t c, double gm, std::uint64_t& spare, Engine& rng, ProbeTally& tally) const;
 
   double probe_weight_ = 0;  // the weight window at the exobase
   double energy_split_ = 0;  // the energy window's K (0: none)

@@ -85,6 +85,8 @@ nlohmann::ordered_json run_record(const dsmc::Simulation& sim, const dsmc::RunSu
     j["probe_escapes"] = s.probes.escapes;
     j["probe_steps"] = s.probes.steps;
     j["probe_splits"] = s.probes.splits;
+    j["probe_splits_cut"] = s.probes.split_cut;
+    j["probe_launch_splits_max"] = s.probes.most_splits;
     j["probe_age_roulettes"] = s.probes.aged;
     j["probe_clamped_collisions"] = s.probes.clamped;
     j["probe_stretched_steps"] = s.probes.stretched;
