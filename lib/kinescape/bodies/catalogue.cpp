@@ -155,27 +155,35 @@ std::vector<BodyCase> read_catalogue(const std::string& path) {
   return parse_catalogue(in, path);
 }
 
-std::string body_names(const std::vector<BodyCase>& catalogue) {
+namespace {
+
+std::string joined_names(const std::vector<const BodyCase*>& cases) {
   std::string names;
-  for (const auto& b : catalogue) names += (names.empty() ? "" : ", ") + b.name;
+  for (const BodyCase* b : cases) names += (names.empty() ? "" : ", ") + b->name;
   return names;
+}
+
+}  // namespace
+
+std::string body_names(const std::vector<BodyCase>& catalogue) {
+  std::vector<const BodyCase*> cases;
+  for (const auto& b : catalogue) cases.push_back(&b);
+  return joined_names(cases);
 }
 
 const BodyCase& find_body(const std::vector<BodyCase>& catalogue, std::string_view name) {
   for (const auto& b : catalogue)
     if (b.name == name) return b;
   // A body's name alone ("titan") names its one case ("titan-n2"); with several cases the user picks.
-  const std::string stem = std::string(name) + "-";
   std::vector<const BodyCase*> cases;
-  for (const auto& b : catalogue)
-    if (!name.empty() && b.name.starts_with(stem)) cases.push_back(&b);
+  const std::string stem = std::string(name) + "-";
+  if (!name.empty())
+    for (const auto& b : catalogue)
+      if (b.name.starts_with(stem)) cases.push_back(&b);
   if (cases.size() == 1) return *cases.front();
-  if (cases.size() > 1) {
-    std::string names;
-    for (const BodyCase* b : cases) names += (names.empty() ? "" : ", ") + b->name;
-    throw InputError("body '" + std::string(name) + "' has " + std::to_string(cases.size()) + " cases (" + names +
-                     "): give one");
-  }
+  if (cases.size() > 1)
+    throw InputError("body '" + std::string(name) + "' has " + std::to_string(cases.size()) + " cases (" +
+                     joined_names(cases) + "): give one");
   throw InputError("unknown body '" + std::string(name) + "' (accepted: " + body_names(catalogue) + ")");
 }
 

@@ -282,7 +282,7 @@ void EscapeProbes::trace_one(const ProbeLaunch& launch, const GasSnapshot& gas, 
   };
   // A copy that collided goes on alone, from the stack. With the energy window it meets the window at once (its
   // energy changed; most lose theirs and are rouletted before they take memory: a split record near the
-  // exobase can hold ~10^8 copies).
+  // exobase can hold up to the launch's budget of copies).
   const auto set_aside = [&](Probe& q, std::uint32_t c) {
     q.collided = true;
     if (energy_split_ == 0 || window(q, c, gm, spare, rng, tally)) stack.push_back(q);

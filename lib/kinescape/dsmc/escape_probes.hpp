@@ -114,8 +114,8 @@ class EscapeProbes {
   static constexpr double max_life = 100;
   /// Probes one launch may create by splitting, at most: a split that would pass it makes fewer copies of more
   /// weight (still unbiased). It bounds a launch's work, which grows with its copies wherever they collide: with
-  /// the energy window a probe raised to zero energy wants e^K copies (8.9e6 at K = 16, where one launch's
-  /// tracing outlasted a 44 min batch, paper.md).
+  /// the energy window a probe raised to zero energy wants e^K copies (8.9e6 at K = 16; at lambda0 = 20 launch
+  /// after launch made 10^4 copies and more, and a batch outlasted 44 min, paper.md session 17).
   static constexpr std::uint64_t max_launch_copies = std::uint64_t{1} << 16;
   /// A quiet stretch holds at most about this many candidate pairs per copy (where more, the probe takes one step).
   static constexpr double quiet_candidates = 0.5;
