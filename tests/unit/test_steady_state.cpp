@@ -87,6 +87,14 @@ TEST_CASE("steady state: a stationary series is steady once the last half of the
   CHECK(v.describe().starts_with("4 pi r^2 n u within 0.0"));
 }
 
+TEST_CASE("steady state: a window without escapes is described without an infinite percentage") {
+  SteadyVerdict v;
+  v.max_flux_deviation = INFINITY;  // Phi = 0: no relative measure
+  v.max_flux_deviation_sigma = 2.4;
+  CHECK(v.describe().starts_with("4 pi r^2 n u within 2.4 sigma of Phi (no escape in the last window) everywhere"));
+  CHECK(v.describe().find("inf") == std::string::npos);
+}
+
 TEST_CASE("steady state: a 10% linear rise over the watched time is caught on the long baseline only") {
   // 40 windows over 160 R0/C0; content C (1 + 0.1 t / 160). Consecutive windows differ by 0.25%, below the 1%
   // floor and below 3 sigma of the largest group's Poisson noise (3 sqrt(2) x 0.1% ~ 0.42%).

@@ -174,13 +174,21 @@ SteadyVerdict SteadyStateMonitor::verdict() const {
 }
 
 std::string SteadyVerdict::describe() const {
-  char buf[512];
+  // With no escape in the last window (rare escape, an early check) Phi = 0 has no relative measure.
+  char flux[96];
+  if (std::isfinite(max_flux_deviation))
+    std::snprintf(flux, sizeof flux, "within %.2f%% (%.1f sigma) of Phi", 100 * max_flux_deviation,
+                  max_flux_deviation_sigma);
+  else
+    std::snprintf(flux, sizeof flux, "within %.1f sigma of Phi (no escape in the last window)",
+                  max_flux_deviation_sigma);
+  char buf[640];
   std::snprintf(buf, sizeof buf,
-                "4 pi r^2 n u within %.2f%% (%.1f sigma) of Phi everywhere; Phi/Phi00 = %.4g +- %.2g, change "
+                "4 pi r^2 n u %s everywhere; Phi/Phi00 = %.4g +- %.2g, change "
                 "over the last window %.2g +- %.2g; over the last %.3g R0/C0 Phi changed by %.2f%% (second quarter "
                 "against first) and the trend of the gas content of the radial groups is at most %.2f%% (%.1f sigma)",
-                100 * max_flux_deviation, max_flux_deviation_sigma, phi, phi_err, phi_change, phi_change_err,
-                baseline, 100 * baseline_phi_change, 100 * max_content_change, max_content_change_sigma);
+                flux, phi, phi_err, phi_change, phi_change_err, baseline, 100 * baseline_phi_change,
+                100 * max_content_change, max_content_change_sigma);
   return buf;
 }
 
