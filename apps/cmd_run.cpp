@@ -218,6 +218,11 @@ int run_run(int argc, char** argv) {
   if (s.step_levels_used > 1)
     std::fprintf(stderr, "kinescape run: cell-local steps: %d levels, up to %.4g R0/C0 (weight x %.0f) where the collision "
                  "time allows\n", s.step_levels_used, s.dt_max, s.dt_max / s.dt);
+  if (s.weight_zones_used > 1)
+    std::fprintf(stderr, "kinescape run: weight zones: molecules from r = %.4g R0 on weigh 1/%d (splitting on the way up, "
+                 "roulette on the way down)\n", s.weight_zone_radius, s.weight_zones_used);
+  else if (rc.weight_zones > 1)
+    std::fprintf(stderr, "kinescape run: weight zones asked for, but the sampled gas had no exobase below R1: one weight\n");
   if (s.estimator == "probes")
     std::fprintf(stderr, "kinescape run: escape probes from r = %.4g R0 (l = %.3g H): %.0f crossings x %d probes, %.0f "
                  "probe escapes, %.3g probe steps; real escapes give Phi/Phi00 = %.6g +- %.2g (probes - real = %.3g +- %.2g)\n",

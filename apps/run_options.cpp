@@ -32,6 +32,11 @@ void add_numerics_options(po::options_description& options) {
       ("probe-energy-split", po::value<double>()->default_value(d.probe_energy_split),
        "escape probes' energy window: K, probes of positive energy are split e^K times more than those K kT "
        "below (0: off; for rare escape, lambda0 >~ 15)")
+      ("weight-zones", po::value<int>()->default_value(d.weight_zones),
+       "rare escape: molecules at and above the exobase B times lighter, split on the way up and rouletted on "
+       "the way down (B a power of 2; 1: one weight)")
+      ("weight-zone-depth", po::value<double>()->default_value(d.weight_zone_depth),
+       "weight zones: the lightest begins where l = this * scale height")
       ("initial", po::value<std::string>()->default_value("auto"), "start: auto | empty | barometric")
       ("warmup-split", po::value<int>()->default_value(0),
        "coarse warm-up: split each molecule into N once steady (0: auto, 1: none)");
@@ -58,6 +63,8 @@ void read_numerics_options(const po::variables_map& vm, dsmc::RunConfig& c) {
   c.probe_energy_split = vm["probe-energy-split"].as<double>();
   c.initial_state = vm["initial"].as<std::string>();
   c.warmup_split = vm["warmup-split"].as<int>();
+  c.weight_zones = vm["weight-zones"].as<int>();
+  c.weight_zone_depth = vm["weight-zone-depth"].as<double>();
 }
 
 }  // namespace kinescape::cli

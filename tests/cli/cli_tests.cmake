@@ -44,3 +44,7 @@ add_test(NAME cli/probes_leave_the_gas_and_resume_identically
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/probes_resume.sh $<TARGET_FILE:kinescape_cli>
                  ${CMAKE_CURRENT_BINARY_DIR}/probes_resume)
 set_tests_properties(cli/probes_leave_the_gas_and_resume_identically PROPERTIES LABELS validation)
+add_test(NAME cli/weight_zones_resume_identically
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/zones_resume.sh $<TARGET_FILE:kinescape_cli>
+                 ${CMAKE_CURRENT_BINARY_DIR}/zones_resume)
+set_tests_properties(cli/weight_zones_resume_identically PROPERTIES LABELS validation)

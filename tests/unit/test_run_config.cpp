@@ -95,3 +95,34 @@ TEST_CASE("a run.json written before min_fine_time existed reads back with the ~
   CHECK(RunConfig::from_json(j).min_fine_time == 0);
 }
 
+
+TEST_CASE("weight zones take a power of 2 and no escape probes, and a run.json from before them reads back with one weight") {
+  const auto message = [](int zones, int probes) {
+    RunConfig c;
+    c.lambda0 = 10;
+    c.weight_zones = zones;
+    c.escape_probes = probes;
+    try {
+      c.resolve();
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(message(16, 0).empty());
+  CHECK(message(12, 0) == "weight-zones = 12 is not a power of 2 (accepted: 1, 2, 4, ..., 1024)");
+  CHECK(message(2048, 0).starts_with("weight-zones = 2048 is out of range"));
+  CHECK(message(16, 8) == "weight-zones = 16 with escape-probes = 8: the probes launch at one weight (accepted: one of the two)");
+  nlohmann::json j = resolved({.lambda0 = 10}).to_json();
+  j.erase("weight_zones");
+  j.erase("weight_zone_depth");
+  CHECK(RunConfig::from_json(j).weight_zones == 1);
+  CHECK(RunConfig::from_json(j).weight_zone_depth == RunConfig{}.weight_zone_depth);
+}
+
+TEST_CASE("the automatic start is hydrostatic for a bound collisional gas only") {
+  CHECK(resolved({.lambda0 = 3}).initial_state == "barometric");
+  CHECK(resolved({.lambda0 = 2.5}).initial_state == "empty");
+  // Without collisions nothing would empty the hydrostatic gas's bound orbits above R0.
+  CHECK(resolved({.lambda0 = 5, .collisions = false}).initial_state == "empty");
+}

@@ -108,3 +108,29 @@ TEST_CASE("collisionless density at lambda0 = 5 with cell-local steps follows th
   CHECK(fraction >= 0.95);
   CHECK(worst < 5);
 }
+
+// Weight zones split molecules on the way up and roulette them on the way down; in free molecular flow the
+// copies never part, so nothing is gained, but the escape rate and the density must stay exact (a weight
+// wrong by a factor 2 in one zone is 100 sigma here).
+TEST_CASE("collisionless escape rate and density at lambda0 = 5 with weight zones follow the analytic module") {
+  auto c = collisionless_case(5.0, 0.02);
+  c.kn0 = 0.05;  // shapes the mesh and, with weight_zone_depth = 1, puts the lightest zone at l = H, r ~ 1.6
+  c.particles_per_cell = 500;
+  c.weight_zones = 8;
+  c.weight_zone_depth = 1;
+  dsmc::Simulation sim(c);
+  const auto s = sim.run();
+  REQUIRE(s.steady);
+  REQUIRE(s.weight_zones_used == 8);
+  MESSAGE("lightest zone from r = ", s.weight_zone_radius);
+  CHECK(s.weight_zone_radius > 1.05);
+  const double expect = analytic::collisionless_escape_fraction(5.0);
+  MESSAGE("Phi/Phi00 = ", s.phi, " +- ", s.phi_err, " (analytic ", expect, ")");
+  CHECK(std::abs(s.phi - expect) < 3 * s.phi_err);
+  CHECK(std::abs(s.energy_escape - 7 * std::exp(-5.0)) < 3 * s.energy_escape_err);
+  const auto [fraction, worst] =
+      density_agreement(sim, [](double r) { return analytic::collisionless_state(5.0, r).n; });
+  MESSAGE("cells within 3 sigma: ", 100 * fraction, "%, worst ", worst, " sigma");
+  CHECK(fraction >= 0.95);
+  CHECK(worst < 5);
+}

@@ -15,7 +15,7 @@ namespace kinescape::dsmc {
 
 namespace {
 
-constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '1', '0'};
+constexpr char magic[8] = {'K', 'S', 'C', 'K', 'P', 'T', '1', '1'};
 
 class Writer {
  public:
@@ -117,6 +117,7 @@ void moments(IO& io, Moments& m) {
   io.pod(self.weight_);                                                                              \
   io.pod(self.dt_);                                                                                  \
   io.vec(self.cell_level_);                                                                          \
+  io.vec(self.cell_zone_);                                                                           \
   io.pod(self.dt_collision_time_);                                                                   \
   io.pod(self.time_);                                                                                \
   io.pod(self.inject_carry_);                                                                        \
@@ -197,7 +198,8 @@ void Simulation::load(std::istream& in) {
   auto& self = *this;
   KINESCAPE_CHECKPOINT_FIELDS(r, self)
   self.apply_levels();
-  self.monitor_.rescale(self.weight_ / source_rate);  // the weight may have changed since construction
+  // The weight may have changed since construction (a warm-up split, weight zones).
+  self.monitor_.rescale(self.weight_ * self.zone_factor_.back() / source_rate);
 }
 
 #undef KINESCAPE_CHECKPOINT_FIELDS

@@ -71,6 +71,13 @@ void RunConfig::resolve() {
   require_between("probe-depth", probe_depth, 0.0, 1.0, true);
   require_between("probe-energy-split", probe_energy_split, 0.0, 40.0);
   require_between("threads", threads, 1, 256);
+  require_between("weight-zones", weight_zones, 1, 1024);
+  if ((weight_zones & (weight_zones - 1)) != 0)
+    throw InputError("weight-zones = " + std::to_string(weight_zones) + " is not a power of 2 (accepted: 1, 2, 4, ..., 1024)");
+  require_between("weight-zone-depth", weight_zone_depth, 0.0, 1.0, true);
+  if (weight_zones > 1 && escape_probes > 0)
+    throw InputError("weight-zones = " + std::to_string(weight_zones) + " with escape-probes = " + std::to_string(escape_probes) +
+                     ": the probes launch at one weight (accepted: one of the two)");
   // No coarse warm-up for lambda0 >= 8: what settles slowly there is the exosphere, where the copies of a
   // split molecule would stay together (they rarely collide) and add no information.
   if (warmup_split == 0)
@@ -82,7 +89,8 @@ void RunConfig::resolve() {
   require_between("min-fine-time", min_fine_time, 0.0, max_transient);
   if (particles_per_cell / warmup_split < 1)
     throw InputError("warmup-split = " + std::to_string(warmup_split) + " leaves fewer than one molecule per cell at n0 (accepted: <= particles-per-cell = " + format_number(particles_per_cell) + ")");
-  if (initial_state == "auto") initial_state = lambda0 >= 3 ? "barometric" : "empty";
+  // Free molecular flow: a hydrostatic start would leave its bound orbits above R0 in the domain for ever.
+  if (initial_state == "auto") initial_state = lambda0 >= 3 && collisions ? "barometric" : "empty";
   if (initial_state != "empty" && initial_state != "barometric")
     throw InputError("initial state '" + initial_state + "' is unknown (accepted: auto, empty, barometric)");
 }
@@ -94,13 +102,13 @@ NLOHMANN_JSON_SERIALIZE_ENUM(CollisionModel, {{CollisionModel::hard_sphere, "hs"
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunConfig, lambda0, kn0, r1, collisions, model, omega, alpha,
                                    particles_per_cell, step_factor, cell_factor, subcells, step_levels, batch_time,
                                    min_batches, max_batches, target_error, max_time, min_transient, max_transient,
-                                   min_fine_time, vdf_radii, escape_probes, probe_depth, probe_energy_split, initial_state, warmup_split, seed, threads)
+                                   min_fine_time, vdf_radii, escape_probes, probe_depth, probe_energy_split, initial_state, warmup_split, weight_zones, weight_zone_depth, seed, threads)
 
 nlohmann::json RunConfig::to_json() const { return *this; }
 
 RunConfig RunConfig::from_json(const nlohmann::json& j) {
   // Fields added since the first run.json files, at the values those runs had: one global step, the default
-  // minimum transient, no escape probes, and sampling as soon as the full-resolution gas passed the tests
+  // minimum transient, no escape probes, one weight, and sampling as soon as the full-resolution gas passed the tests
   // after a warm-up.
   nlohmann::json with = j;
   if (!with.contains("step_levels")) with["step_levels"] = 1;
@@ -108,6 +116,8 @@ RunConfig RunConfig::from_json(const nlohmann::json& j) {
   if (!with.contains("escape_probes")) with["escape_probes"] = 0;
   if (!with.contains("probe_depth")) with["probe_depth"] = RunConfig{}.probe_depth;
   if (!with.contains("probe_energy_split")) with["probe_energy_split"] = 0.0;
+  if (!with.contains("weight_zones")) with["weight_zones"] = 1;
+  if (!with.contains("weight_zone_depth")) with["weight_zone_depth"] = RunConfig{}.weight_zone_depth;
   if (!with.contains("min_fine_time")) with["min_fine_time"] = with.value("warmup_split", 1) > 1 ? 10.0 : 0.0;
   return with.get<RunConfig>();
 }

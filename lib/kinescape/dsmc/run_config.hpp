@@ -30,6 +30,14 @@ struct RunConfig {
   // simulated molecules on either side of a level boundary (none are created or destroyed there).
   // 1 = one global step. Exact in steady state only, which is all that is sampled.
   int step_levels = 1;
+  // Radial weight zones for rare escape: from the re-adaptation on, molecules from a little below the
+  // nominal exobase (where l = weight_zone_depth H, so that copies meet different partners before they
+  // escape) weigh 1/weight_zones as much, with a zone of half the weight wherever the sampled density
+  // halves on the way up to it (so a cell below keeps about its molecules); a molecule entering a lighter
+  // zone is split into copies, one entering a heavier zone survives with the weight ratio (Russian
+  // roulette). Weights are equal inside a cell. A power of 2; 1 = one weight everywhere.
+  int weight_zones = 1;
+  double weight_zone_depth = 0.25;  // the lightest zone begins where l = this * H (1: at the nominal exobase)
   double batch_time = 0;           // sampling batch length (R0/C0); 0 = default
   int min_batches = 10;
   int max_batches = 400;
@@ -49,7 +57,7 @@ struct RunConfig {
   double probe_energy_split = 0;   // K: probes of positive energy split e^K times more than those K kT below (0: off)
   // Start: "empty" (evaporation into vacuum, the paper's start), "barometric" (isothermal hydrostatic gas
   // at T0 below the barometric exobase: bound atmospheres settle far sooner), or "auto" (barometric for
-  // lambda0 >= 3, where the gas is bound, else empty).
+  // collisional gas with lambda0 >= 3, where the gas is bound, else empty).
   std::string initial_state = "auto";
   // Coarse warm-up: the transient runs with warmup_split times fewer (heavier) molecules until it is
   // steady, then every molecule is split and the full-resolution gas must prove steady again before

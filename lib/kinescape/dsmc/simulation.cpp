@@ -101,6 +101,8 @@ Simulation::Simulation(RunConfig config)
   mover_.gm = config_.lambda0 / 2;
   team_ = std::make_unique<ThreadTeam>(config_.threads);
   for (int t = 0; t < config_.threads; ++t) streams_.push_back(make_stream(config_.seed, static_cast<std::uint64_t>(t) + 1));
+  clones_.resize(static_cast<std::size_t>(config_.threads));
+  clone_keys_.resize(static_cast<std::size_t>(config_.threads));
   source_stream_ = make_stream(config_.seed, 0);
   probes_ = EscapeProbes(config_.escape_probes, config_.probe_energy_split, config_.collisions, config_.threads,
                          config_.seed);
@@ -156,6 +158,7 @@ void Simulation::adopt_mesh(ShellMesh mesh) {
   sub_scale_.resize(cells);
   for (std::uint32_t c = 0; c < cells; ++c) sub_scale_[c] = config_.subcells / (mesh_.hi(c) - mesh_.lo(c));
   ntc_.assign(cells, NtcState{collide_.sigma_g(4.0)});
+  cell_zone_.assign(cells, 0);  // zones are placed on a mesh, after its levels (place_weight_zones)
   key_.resize(parts_.size());
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     key_[i] = sort_key(mesh_.find(parts_.r[i]), parts_.r[i]);
@@ -245,7 +248,11 @@ void Simulation::choose_time_step(const Profile* sampled) {
 void Simulation::apply_levels() {
   const std::uint32_t cells = mesh_.cells();
   cell_weight_.resize(cells);
-  for (std::uint32_t c = 0; c < cells; ++c) cell_weight_[c] = weight_ * static_cast<double>(1u << cell_level_[c]);
+  zone_factor_.resize(cells);
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    zone_factor_[c] = std::ldexp(1.0, -cell_zone_[c]);
+    cell_weight_[c] = weight_ * static_cast<double>(1u << cell_level_[c]) * zone_factor_[c];
+  }
   level_begin_cell_.assign(static_cast<std::size_t>(config_.step_levels) + 1, cells);
   for (std::uint32_t c = cells; c-- > 0;)
     for (int k = 0; k <= cell_level_[c]; ++k) level_begin_cell_[static_cast<std::size_t>(k)] = c;
@@ -284,8 +291,10 @@ void Simulation::inject() {
     const double vt_emitted = std::sqrt(v.vt1 * v.vt1 + v.vt2 * v.vt2);
     const double f = vt_emitted > 0 ? vt / vt_emitted : 0.0;
     const std::uint32_t c = mesh_.locate(r);
-    parts_.push_back(r, vr, v.vt1 * f, v.vt2 * f);
-    key_.push_back(sort_key(c, r));
+    for (int copy = 0; copy < (1 << cell_zone_[c]); ++copy) {  // past the source cell: its zone's weight
+      parts_.push_back(r, vr, v.vt1 * f, v.vt2 * f);
+      key_.push_back(sort_key(c, r));
+    }
     if (crossed) probes_.launches(0).push_back({r, vr, v.vt1 * f, v.vt2 * f});
   }
 }
@@ -297,19 +306,28 @@ void Simulation::move() {
   const double r1 = mesh_.r1();
   const auto S = static_cast<std::uint32_t>(config_.subcells);
   const double launch_radius = probing() ? probes_.radius() : INFINITY;  // no launches when not probing
+  const bool zoned = cell_zone_.back() > 0;
   team_->run([&](int t) {
     const auto [begin, end] = chunk(n, T, t);
     double my_esc = 0, my_esc_energy = 0, my_abs = 0;  // per thread, written back once (no false sharing)
     auto& launches = probes_.launches(t);
+    auto& clones = clones_[static_cast<std::size_t>(t)];
+    auto& clone_keys = clone_keys_[static_cast<std::size_t>(t)];
+    clones.resize(0);
+    clone_keys.clear();
+    // With weight zones: the cell molecule i starts the step in, which sets its weight (followed along the
+    // cell-ordered molecules).
+    std::uint32_t from = zoned && begin < end ? cell_of_index(begin) : 0;
+    double z = 1;  // its zone factor
     // Molecule i left the domain (escaped at R1 or absorbed at R0) at (r, vr, vt).
     const auto leaves = [&](std::size_t i, Fate fate, double r, double vr, double vt) {
       if (fate == Fate::escaped) {
-        my_esc += 1;
-        my_esc_energy += vr * vr + vt * vt - 2 * mover_.gm / r;
+        my_esc += z;
+        my_esc_energy += z * (vr * vr + vt * vt - 2 * mover_.gm / r);
         if (parts_.r[i] < launch_radius && r >= launch_radius)  // crossed r_b and R1 in one step
           launches.push_back({r, vr, vt, 0});
       } else {
-        my_abs += 1;
+        my_abs += z;
       }
       key_[i] = dead;
     };
@@ -319,6 +337,10 @@ void Simulation::move() {
       const std::size_t level_hi = std::min<std::size_t>(end, offsets_[level_begin_cell_[level + 1] * S]);
       const double dt = dt_ * static_cast<double>(1u << level);
       for (std::size_t i = level_lo; i < level_hi; ++i) {
+        if (zoned) {
+          while (offsets_[(from + 1) * S] <= i) ++from;
+          z = zone_factor_[from];
+        }
         double r = parts_.r[i], vr = parts_.vr[i];
         const double vt2 = parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i];
         double scale = mover_.advance(r, vr, vt2, dt);
@@ -352,6 +374,18 @@ void Simulation::move() {
         parts_.vt1[i] *= scale;
         parts_.vt2[i] *= scale;
         key_[i] = sort_key(cell, r);
+        if (zoned && cell_zone_[cell] != cell_zone_[from]) {
+          // Into a lighter zone: 2^dk - 1 copies join it; into a heavier one: kept with probability 2^dk.
+          const int dk = cell_zone_[cell] - cell_zone_[from];
+          if (dk > 0) {
+            for (int copy = 1; copy < (1 << dk); ++copy) {
+              clones.push_back(r, vr, parts_.vt1[i], parts_.vt2[i]);
+              clone_keys.push_back(key_[i]);
+            }
+          } else if (uniform_open(streams_[t]) >= std::ldexp(1.0, dk)) {
+            key_[i] = dead;
+          }
+        }
       }
     }
     esc[t] = my_esc;
@@ -366,6 +400,73 @@ void Simulation::move() {
     absorbed_ += abs[t];
   }
   particle_steps_ += static_cast<double>(n);
+  if (!zoned) return;
+  for (int t = 0; t < T; ++t) {  // the copies in thread order: deterministic for a thread count
+    const auto& c = clones_[static_cast<std::size_t>(t)];
+    parts_.r.insert(parts_.r.end(), c.r.begin(), c.r.end());
+    parts_.vr.insert(parts_.vr.end(), c.vr.begin(), c.vr.end());
+    parts_.vt1.insert(parts_.vt1.end(), c.vt1.begin(), c.vt1.end());
+    parts_.vt2.insert(parts_.vt2.end(), c.vt2.begin(), c.vt2.end());
+    key_.insert(key_.end(), clone_keys_[static_cast<std::size_t>(t)].begin(), clone_keys_[static_cast<std::size_t>(t)].end());
+  }
+}
+
+void Simulation::keys_from_order() {
+  const auto keys = static_cast<std::uint32_t>(offsets_.size()) - 1;
+  key_.resize(offsets_[keys]);
+  for (std::uint32_t k = 0; k < keys; ++k) std::fill(key_.begin() + offsets_[k], key_.begin() + offsets_[k + 1], k);
+}
+
+std::uint32_t Simulation::cell_of_index(std::size_t i) const {
+  const auto key = std::upper_bound(offsets_.begin(), offsets_.end(), static_cast<std::uint32_t>(i)) - offsets_.begin() - 1;
+  return static_cast<std::uint32_t>(key) / static_cast<std::uint32_t>(config_.subcells);
+}
+
+void Simulation::place_weight_zones(const Profile& sampled) {
+  // The first cell of the sampled profile with l >= depth H: the lightest zone from there on; below it
+  // zone k where n < n_top weight_zones / 2^k, never decreasing outward, so a collisional cell keeps about
+  // the molecules it had and the region where escapes have their last collisions gains weight_zones times more.
+  const int top = static_cast<int>(std::lround(std::log2(config_.weight_zones)));
+  if (top == 0) return;
+  const auto scale_height = [&](std::size_t k) {
+    return config_.lambda0 > 0 && sampled.T[k] > 0 ? sampled.T[k] * sampled.r[k] * sampled.r[k] / config_.lambda0 : sampled.r[k];
+  };
+  std::size_t top_cell = 0;
+  const double depth = config_.weight_zone_depth;
+  while (top_cell < sampled.size() &&
+         !(sampled.n[top_cell] > 0 && config_.kn0 / sampled.n[top_cell] >= depth * scale_height(top_cell)))
+    ++top_cell;
+  if (top_cell == sampled.size()) return;  // no such layer below R1: one weight
+  const double n_top = sampled.n[top_cell];
+  // zone_begin[k]: the lowest sampled cell centre of zone k (k = 1 .. top).
+  std::vector<double> zone_begin(static_cast<std::size_t>(top) + 1, INFINITY);
+  int zone = 0;
+  for (std::size_t k = 0; k < sampled.size(); ++k) {
+    int own = top;
+    if (k < top_cell && sampled.n[k] > 0)
+      own = std::clamp(static_cast<int>(std::floor(std::log2(config_.weight_zones * n_top / sampled.n[k]))), 0, top);
+    for (; zone < own; ++zone) zone_begin[static_cast<std::size_t>(zone) + 1] = sampled.r[k];
+  }
+  const std::uint32_t cells = mesh_.cells();
+  for (std::uint32_t c = 1; c < cells; ++c) {
+    int k = 0;
+    while (k < top && zone_begin[static_cast<std::size_t>(k) + 1] <= mesh_.center(c)) ++k;
+    cell_zone_[c] = static_cast<std::uint8_t>(k);
+  }
+  // Every molecule now in a zone k > 0 becomes 2^k molecules of its zone's weight.
+  keys_from_order();
+  const auto S = static_cast<std::uint32_t>(config_.subcells);
+  for (std::uint32_t c = 1; c < cells; ++c) {
+    const int copies = (1 << cell_zone_[c]) - 1;
+    for (std::uint32_t i = offsets_[c * S]; i < offsets_[(c + 1) * S]; ++i)
+      for (int copy = 0; copy < copies; ++copy) {
+        parts_.push_back(parts_.r[i], parts_.vr[i], parts_.vt1[i], parts_.vt2[i]);
+        key_.push_back(key_[i]);
+      }
+  }
+  apply_levels();
+  monitor_.rescale(weight_ * zone_factor_.back() / source_rate);
+  sort();
 }
 
 Fate Simulation::cross_level(double& r, double& vr, double& vt, int level, int to, Engine& rng) const {
@@ -557,14 +658,6 @@ std::vector<double> group_fluxes(const Profile& p, double r1, int groups) {
   return out;
 }
 
-/// Number of simulated molecules now in the same radial groups as group_fluxes, counted by position (not
-/// by cell, whose centres move when the mesh is re-adapted: the long-baseline history spans that change).
-std::vector<double> group_contents(const std::vector<double>& radii, double r1, int groups) {
-  std::vector<double> count(groups, 0);
-  for (double r : radii) ++count[radial_group(r, r1, groups)];
-  return count;
-}
-
 /// Local Knudsen number l / r of the same radial groups at their volume-averaged density (infinite for an
 /// empty group or without collisions).
 std::vector<double> group_knudsen(const Profile& p, const ShellMesh& mesh, double r1, double kn0, int groups) {
@@ -602,6 +695,17 @@ std::function<double(double)> sampled_density(const Profile& p) {
 
 }  // namespace
 
+// Counted by position, not by cell, whose centres move when the mesh is re-adapted: the long-baseline history
+// spans that change.
+std::vector<double> Simulation::group_contents() const {
+  std::vector<double> count(flux_groups, 0);
+  const auto S = static_cast<std::uint32_t>(config_.subcells);
+  for (std::uint32_t c = 0; c < mesh_.cells(); ++c)
+    for (std::uint32_t i = offsets_[c * S]; i < offsets_[(c + 1) * S]; ++i)
+      count[radial_group(parts_.r[i], config_.r1, flux_groups)] += zone_factor_[c];
+  return count;
+}
+
 void Simulation::end_transient() {
   transient_steady_ = verdict_.steady && remeshed_ && warmup_split_ == 1 && fine_gas_settled();
   transient_time_ = time_;
@@ -634,6 +738,7 @@ void Simulation::split_warmup() {
   // full-resolution gas must then prove steady again, watched afresh (SteadyStateMonitor::split).
   const auto k = static_cast<std::size_t>(warmup_split_);
   const std::size_t n = parts_.size();
+  keys_from_order();
   parts_.resize(n * k);
   key_.resize(n * k);
   for (std::size_t copy = 1; copy < k; ++copy) {
@@ -658,8 +763,10 @@ bool Simulation::advance_transient() {
   const double sub_time = config_.batch_time / static_cast<double>(subwindows_per_window);
   if (window_time_ < sub_time) return false;
   const Profile sub = make_profile(mesh_, window_, cell_weight_);
-  monitor_.add({window_time_, window_escaped_, group_fluxes(sub, config_.r1, flux_groups),
-                group_contents(parts_.r, config_.r1, flux_groups),
+  // The monitor counts escapes at the weight of the exit cell (all of them, but for one crossing several zones
+  // in a step), for their Poisson error.
+  monitor_.add({window_time_, window_escaped_ / zone_factor_.back(), group_fluxes(sub, config_.r1, flux_groups),
+                group_contents(),
                 group_knudsen(sub, mesh_, config_.r1, config_.collisions ? config_.kn0 : INFINITY, flux_groups)});
   last_window_.merge(window_);
   reset_window();
@@ -684,6 +791,7 @@ bool Simulation::advance_transient() {
     rules.mfp_fraction = config_.cell_factor;
     adopt_mesh(ShellMesh::build(rules, sampled_density(sampled), [](double) { return 1.0; }));
     choose_time_step(&sampled);
+    place_weight_zones(sampled);
     monitor_.restart_windows();
     remeshed_ = true;
   }
@@ -813,6 +921,9 @@ RunSummary Simulation::summary() {
   const int top = cell_level_.empty() ? 0 : *std::max_element(cell_level_.begin(), cell_level_.end());
   s.dt_max = dt_ * static_cast<double>(1u << top);
   s.step_levels_used = top + 1;
+  s.weight_zones_used = 1 << cell_zone_.back();
+  const auto lightest = std::find(cell_zone_.begin(), cell_zone_.end(), cell_zone_.back());
+  s.weight_zone_radius = cell_zone_.back() > 0 ? mesh_.lo(static_cast<std::uint32_t>(lightest - cell_zone_.begin())) : 0.0;
   s.dt_collision_time = dt_collision_time_;
   s.weight = weight_;
   s.cells = cells;

@@ -56,6 +56,8 @@ struct RunSummary {
   double dt = 0, dt_collision_time = 0;          // step and the shortest sampled collision time
   double dt_max = 0;                              // longest cell-local step (dt * 2^level)
   int step_levels_used = 1;                       // distinct cell-local step levels in the final mesh
+  int weight_zones_used = 1;                      // lightest weight zone factor in use (1: one weight)
+  double weight_zone_radius = 0;                  // where the lightest zone begins (R0; 0 without zones)
   double weight = 0;                              // real molecules (n0 R0^3) per simulated one
   std::size_t cells = 0, molecules_final = 0;
   double max_separation_over_mfp = 0;             // mean collision partner separation / local l (max over cells)
@@ -127,7 +129,17 @@ class Simulation {
   /// The global step dt_ (the shortest any cell allows) and each cell's step level, from the sampled
   /// profile on the mesh before the re-adaptation (its own cell centres), or the estimated density.
   void choose_time_step(const Profile* sampled);
-  void apply_levels();  // cell_weight_ and level_begin_cell_ from cell_level_ and weight_
+  void apply_levels();  // cell_weight_, zone_factor_ and level_begin_cell_ from cell_level_, cell_zone_ and weight_
+  /// Radial weight zones (RunConfig::weight_zones) from the sampled profile on the mesh before the
+  /// re-adaptation, onto the current mesh; every molecule split into its new cell's zone.
+  void place_weight_zones(const Profile& sampled);
+  /// key_ from the molecules' order after sort() (which permutes the molecules, not their keys).
+  void keys_from_order();
+  /// The cell holding molecule index i (the molecules in cell order, as after sort()).
+  std::uint32_t cell_of_index(std::size_t i) const;
+  /// Molecules per radial group (as group_fluxes), each counted with its zone factor, so that a split leaves
+  /// the steadiness test's content history continuous.
+  std::vector<double> group_contents() const;
   double cell_dt(std::uint32_t c) const { return dt_ * static_cast<double>(1u << cell_level_[c]); }
   void inject();
   void move();
@@ -175,6 +187,12 @@ class Simulation {
   // weight_ * 2^level; levels never decrease outward, so level k holds cells [level_begin_cell_[k], [k + 1]).
   std::vector<std::uint8_t> cell_level_;
   std::vector<double> cell_weight_;
+  // Weight zones: cell c's molecules weigh 2^-cell_zone_[c] (zone_factor_) of their level's weight; zones
+  // never decrease outward and the source cell is zone 0. Copies made by splitting in move(), per thread.
+  std::vector<std::uint8_t> cell_zone_;
+  std::vector<double> zone_factor_;
+  std::vector<Particles> clones_;
+  std::vector<std::vector<std::uint32_t>> clone_keys_;
   std::vector<std::uint32_t> level_begin_cell_;
   Phase phase_ = Phase::transient;
   // tallies (simulated molecules)

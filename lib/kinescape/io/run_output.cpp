@@ -131,6 +131,8 @@ nlohmann::ordered_json run_record(const dsmc::Simulation& sim, const dsmc::RunSu
   j["weight"] = s.weight;
   j["dt_max"] = s.dt_max;
   j["step_levels_used"] = s.step_levels_used;
+  j["weight_zones_used"] = s.weight_zones_used;
+  j["weight_zone_radius"] = s.weight_zone_radius;
   j["cells"] = s.cells;
   j["molecules_final"] = s.molecules_final;
   j["max_separation_over_mfp"] = s.max_separation_over_mfp;
