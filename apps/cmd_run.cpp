@@ -222,7 +222,8 @@ int run_run(int argc, char** argv) {
     std::fprintf(stderr, "kinescape run: weight zones: molecules from r = %.4g R0 on weigh 1/%d (splitting on the way up, "
                  "roulette on the way down)\n", s.weight_zone_radius, s.weight_zones_used);
   else if (rc.weight_zones > 1)
-    std::fprintf(stderr, "kinescape run: weight zones asked for, but the sampled gas had no exobase below R1: one weight\n");
+    std::fprintf(stderr, "kinescape run: weight zones asked for, but no sampled cell below R1 had l >= %.3g H: one weight\n",
+                 rc.weight_zone_depth);
   if (s.estimator == "probes")
     std::fprintf(stderr, "kinescape run: escape probes from r = %.4g R0 (l = %.3g H): %.0f crossings x %d probes, %.0f "
                  "probe escapes, %.3g probe steps; real escapes give Phi/Phi00 = %.6g +- %.2g (probes - real = %.3g +- %.2g)\n",

@@ -33,8 +33,8 @@ void add_numerics_options(po::options_description& options) {
        "escape probes' energy window: K, probes of positive energy are split e^K times more than those K kT "
        "below (0: off; for rare escape, lambda0 >~ 15)")
       ("weight-zones", po::value<int>()->default_value(d.weight_zones),
-       "rare escape: molecules at and above the exobase B times lighter, split on the way up and rouletted on "
-       "the way down (B a power of 2; 1: one weight)")
+       "rare escape (experimental): molecules B times lighter from where l = weight-zone-depth x H up, split on "
+       "the way up and rouletted on the way down (B a power of 2; 1: one weight)")
       ("weight-zone-depth", po::value<double>()->default_value(d.weight_zone_depth),
        "weight zones: the lightest begins where l = this * scale height")
       ("initial", po::value<std::string>()->default_value("auto"), "start: auto | empty | barometric")

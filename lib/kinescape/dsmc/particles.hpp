@@ -23,6 +23,12 @@ struct Particles {
     vt1.push_back(vt1_);
     vt2.push_back(vt2_);
   }
+  void append(const Particles& other) {
+    r.insert(r.end(), other.r.begin(), other.r.end());
+    vr.insert(vr.end(), other.vr.begin(), other.vr.end());
+    vt1.insert(vt1.end(), other.vt1.begin(), other.vt1.end());
+    vt2.insert(vt2.end(), other.vt2.begin(), other.vt2.end());
+  }
 };
 
 }  // namespace kinescape::dsmc

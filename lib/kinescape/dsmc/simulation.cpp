@@ -401,13 +401,9 @@ void Simulation::move() {
   }
   particle_steps_ += static_cast<double>(n);
   if (!zoned) return;
-  for (int t = 0; t < T; ++t) {  // the copies in thread order: deterministic for a thread count
-    const auto& c = clones_[static_cast<std::size_t>(t)];
-    parts_.r.insert(parts_.r.end(), c.r.begin(), c.r.end());
-    parts_.vr.insert(parts_.vr.end(), c.vr.begin(), c.vr.end());
-    parts_.vt1.insert(parts_.vt1.end(), c.vt1.begin(), c.vt1.end());
-    parts_.vt2.insert(parts_.vt2.end(), c.vt2.begin(), c.vt2.end());
-    key_.insert(key_.end(), clone_keys_[static_cast<std::size_t>(t)].begin(), clone_keys_[static_cast<std::size_t>(t)].end());
+  for (std::size_t t = 0; t < clones_.size(); ++t) {  // the copies in thread order: deterministic for a thread count
+    parts_.append(clones_[t]);
+    key_.insert(key_.end(), clone_keys_[t].begin(), clone_keys_[t].end());
   }
 }
 
