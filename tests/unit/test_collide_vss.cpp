@@ -4,6 +4,7 @@
 #include <boost/math/quadrature/exp_sinh.hpp>
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -195,4 +196,53 @@ TEST_CASE("VSS scatters forward with <cos chi> = (alpha - 1)/(alpha + 1), hard s
     CHECK(max_dg < 1e-12);
     CHECK(std::abs(mean - (alpha - 1) / (alpha + 1)) < 4 * sd);
   }
+}
+
+TEST_CASE("copies of one molecule meet the gas at its own rate when partners come from the whole cell") {
+  // Weight zones split a molecule into k copies at one radius. In the real gas they are one molecule: each copy
+  // should collide with the others at n_others sigma g, and a pair of copies (g = 0) never. Bird's NTC with the
+  // partner uniform in the cell counts exactly that; a partner from the copies' sub-cell, where they crowd, does
+  // not (the candidate count is the whole cell's). So the engine collides a zone's cells as one sub-cell.
+  const CollideVss hs(1.0);
+  Engine rng = make_stream(13, 1);
+  const std::size_t others = 60, k = 24;
+  Particles start;
+  for (std::size_t c = 0; c < k; ++c) start.push_back(0.52, 2.0, 0.3, 0.0);  // one fast molecule, split
+  for (std::size_t j = 0; j < others; ++j)  // the gas: uniform in [0.5, 1), sorted by radius
+    start.push_back(0.5 + 0.5 * (static_cast<double>(j) + 0.5) / others, standard_normal(rng), standard_normal(rng),
+                    standard_normal(rng));
+  const auto n = static_cast<std::uint32_t>(start.size());
+  double copy_gas_sigma_g = 0;  // sum over the gas of sigma g with one copy
+  for (std::size_t j = k; j < n; ++j)
+    copy_gas_sigma_g += hs.sigma_g(std::hypot(start.vr[0] - start.vr[j], start.vt1[0] - start.vt1[j], start.vt2[0] - start.vt2[j]));
+  // Small steps, each from the same start, so a copy collides at most about once a step: the copies whose velocity
+  // changed count their collisions (a copy collides with probability 0.004 a step; twice: -0.2% of the count).
+  const double weight_dt = 2.5e-5, volume = 1.0;
+  const int trials = 1600000;
+  const double expected = trials * k * copy_gas_sigma_g * weight_dt / volume;
+  const auto copy_collisions = [&](std::uint32_t subcells) {
+    std::vector<std::uint32_t> sub(subcells + 1, n);  // sub-cells of width 0.5 / subcells
+    sub[0] = 0;
+    for (std::uint32_t s = 1; s < subcells; ++s) {
+      const double edge = 0.5 + 0.5 * s / subcells;
+      sub[s] = static_cast<std::uint32_t>(std::lower_bound(start.r.begin() + k, start.r.end(), edge) - start.r.begin());
+    }
+    const CollisionCell cell{0, n, sub.data(), subcells, 0.5, 1.0, volume};
+    double changed = 0;
+    NtcState state{hs.sigma_g(8.0)};  // kept across trials: its carry holds the fraction of a candidate
+    for (int t = 0; t < trials; ++t) {
+      Particles p = start;
+      collide_cell(hs, p, cell, weight_dt, state, rng);
+      for (std::size_t c = 0; c < k; ++c) changed += p.vr[c] != start.vr[0];
+    }
+    return changed;
+  };
+  const double whole = copy_collisions(1), sub4 = copy_collisions(4);
+  const double sigma = 1 / std::sqrt(expected);  // Poisson
+  MESSAGE("copies' collisions: whole cell ", whole, ", 4 sub-cells ", sub4, ", theory ", expected);
+  CHECK(sigma < 0.01);
+  CHECK(std::abs(whole / expected - 1) < 4 * sigma);
+  // With sub-cells the copies are a third of their sub-cell's molecules but a tenth of the cell's partners' count:
+  // (others + k - 1) / (others + 4 (k - 1)) = 0.54 of the rate.
+  CHECK(sub4 / expected < 0.7);
 }

@@ -91,14 +91,7 @@ std::uint64_t collide_cell(const CollideVss& model, Particles& p, const Collisio
       }
       return (i + 1 < cell.end && (i == cell.begin || uniform_open(rng) < 0.5)) ? i + 1 : i - 1;
     };
-    std::uint32_t j = partner();
-    // Copies of one molecule made by weight-zone splitting share its velocity bit for bit until they collide;
-    // they are one molecule of the real gas, not partners (drawn, they would cut the collision rate of exactly
-    // the fast molecules that rose through several zones without a collision). Another partner is drawn.
-    // Distinct molecules never share a velocity, so without zones this draws nothing.
-    const auto copy_of_i = [&](std::uint32_t k) { return p.vr[k] == p.vr[i] && p.vt1[k] == p.vt1[i] && p.vt2[k] == p.vt2[i]; };
-    for (int redraw = 0; redraw < 8 && copy_of_i(j); ++redraw) j = partner();
-    if (copy_of_i(j)) continue;
+    const std::uint32_t j = partner();
     const double dr = p.vr[i] - p.vr[j], d1 = p.vt1[i] - p.vt1[j], d2 = p.vt2[i] - p.vt2[j];
     const double sg = model.sigma_g(std::sqrt(dr * dr + d1 * d1 + d2 * d2));
     // The raised max serves from the next step: this step's candidates were counted with `majorant`.

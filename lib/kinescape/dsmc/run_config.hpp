@@ -35,7 +35,8 @@ struct RunConfig {
   // escape) weigh 1/weight_zones as much, with a zone of half the weight wherever the sampled density
   // halves on the way up to it (so a cell below keeps about its molecules); a molecule entering a lighter
   // zone is split into copies, one entering a heavier zone survives with the weight ratio (Russian
-  // roulette). Weights are equal inside a cell. A power of 2; 1 = one weight everywhere.
+  // roulette). Weights are equal inside a cell, and a zoned cell collides as one sub-cell (its copies share a
+  // radius). A power of 2; 1 = one weight everywhere.
   int weight_zones = 1;
   double weight_zone_depth = 0.25;  // the lightest zone begins where l = this * H (1: at the nominal exobase)
   double batch_time = 0;           // sampling batch length (R0/C0); 0 = default

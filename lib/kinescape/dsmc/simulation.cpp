@@ -561,7 +561,14 @@ void Simulation::collide_and_sample() {
     for (std::uint32_t c = first_cell[t]; c < first_cell[t + 1]; ++c) {
       const std::uint32_t begin = cell_begin(c), end = offsets_[(c + 1) * S];
       if (config_.collisions) {
-        const CollisionCell cell{begin, end, &offsets_[c * S], S, mesh_.lo(c), mesh_.hi(c), mesh_.volume(c)};
+        // A weight zone's copies of one molecule sit at one radius: a sub-cell holding them would give its
+        // neighbours too many of their collisions and them too few (the rate is the whole cell's), so partners
+        // there are drawn from the whole cell, which Bird's NTC counts exactly; copies drawn together have
+        // g = 0 and never collide, as one molecule would not with itself. The cell is already <= l / 3.
+        const std::uint32_t whole[2] = {begin, end};
+        const bool lighter = cell_zone_[c] > 0;
+        const CollisionCell cell{begin, end, lighter ? whole : &offsets_[c * S], lighter ? 1u : S, mesh_.lo(c),
+                                 mesh_.hi(c), mesh_.volume(c)};
         const bool sampling = phase_ == Phase::sampling;
         const auto n = static_cast<double>(collide_cell(collide_, parts_, cell, cell_dt(c) * cell_weight_[c], ntc_[c],
                                                         rng, sampling ? &sep_sum_[c] : nullptr));
