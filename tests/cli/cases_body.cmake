@@ -25,6 +25,12 @@ kinescape_cli_test(body_table_value EXIT 0
 kinescape_cli_test(body_json_keys EXIT 0
   REGEX "\n  \"lambda0\": 9.80255[0-9]*,\n  \"kn0\": 0.00728015[0-9]*,.*\n  \"regime\": \"Jeans-like\",.*\n  \"source\": \"table-interpolation\",\n  \"phi_over_phi00\": 0.0018027[0-9]*,.*\n  \"phi_per_s\": [0-9.e+]+,\n  \"phi_per_s_err\": [0-9.e+]+,\n  \"mass_loss_amu_per_s\": [0-9.e+]+,.*\n  \"phi_jeans_per_s\": [0-9.e+]+,"
   ARGS body pluto-solar-medium --json --catalogue ${body_catalogue} --table ${body_table})
+# A Jeans-like rate from a table names the particle-number bias measured in session 19 (not in its error bar).
+kinescape_cli_test(body_jeans_like_bias_note EXIT 0
+  REGEX "regime +Jeans-like\n.*known bias: DSMC at the default 30 molecules per n0-cell"
+  ARGS body pluto-solar-medium --catalogue ${body_catalogue} --table ${body_table})
+kinescape_cli_test(body_jeans_like_bias_json EXIT 0 REGEX "\"particle_number_bias\": \"DSMC at the default 30"
+  ARGS body pluto-solar-medium --json --catalogue ${body_catalogue} --table ${body_table})
 # A described body: the same numbers from the command line, with unit suffixes.
 kinescape_cli_test(body_described EXIT 0 REGEX "Phi/Phi00 +0.00180271\n"
   ARGS body --mass 1.303e22kg --radius 1188.3km --r0 3600km --t0 83K --n0 3.8e7cm-3 --species N2-paper --table ${body_table})
