@@ -345,8 +345,8 @@ int run_body(int argc, char** argv) {
   // Measured, not modelled (paper.md "Radial weight zones", session 19), so said beside the rate, not folded into it.
   if (rate.source == "table-interpolation" && regime == bodies::to_string(bodies::Regime::jeans_like))
     text("particle_number_bias",
-         "DSMC at the default 30 molecules per n0-cell (the committed table's) reads Jeans-like escape low, -4.2 +- "
-         "1.0% at lambda0 = 10, Kn0 = 0.01 against 480 per cell; not in the uncertainty above",
+         "DSMC at the default 30 molecules per n0-cell (the committed table's) can read Jeans-like escape low: -4.2 "
+         "+- 1.0% at lambda0 = 10, Kn0 = 0.01 against 480 per cell (none seen at 6 and 8); not in the uncertainty above",
          "known bias");
   for (const char* field : bodies::body_fields)
     text("source_" + std::string(field), body.sources.at(field), "source of " + std::string(field));
