@@ -48,3 +48,9 @@ add_test(NAME cli/weight_zones_resume_identically
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/zones_resume.sh $<TARGET_FILE:kinescape_cli>
                  ${CMAKE_CURRENT_BINARY_DIR}/zones_resume)
 set_tests_properties(cli/weight_zones_resume_identically PROPERTIES LABELS validation)
+
+# `make paper` keeps a generated block whose outputs are missing instead of wiping it.
+add_test(NAME cli/paper_keeps_blocks_without_outputs
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/paper_keeps_blocks.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/paper_keeps_blocks)
+set_tests_properties(cli/paper_keeps_blocks_without_outputs PROPERTIES LABELS unit)
