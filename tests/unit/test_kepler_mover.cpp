@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <vector>
 
 using doctest::Approx;
 using kinescape::dsmc::KeplerMover;
@@ -156,4 +157,33 @@ TEST_CASE("the exact move follows an inward unbound orbit through its pericentre
   const KeplerMover fine{gm, 1e-4};
   for (int k = 0; k < 20000; ++k) advance(fine, r2, vr2, vt2, 0.5 / 20000);
   CHECK(r1 == Approx(r2).epsilon(1e-7).scale(0));
+}
+
+TEST_CASE("the block move gives advance()'s bits, one sub-step or many, at a turning point and without gravity") {
+  // Molecules from r = 1 to 6: slow and fast, outward and inward, near-radial and near-tangential; the steps
+  // give one sub-step near R0 and many far out or for the fastest, and some end past a turning point.
+  std::vector<double> r, vr, vt1, vt2;
+  for (int a = 0; a < 12; ++a)
+    for (int b = 0; b < 9; ++b) {
+      r.push_back(1 + 0.45 * a);
+      vr.push_back((b % 2 == 0 ? 1 : -1) * 0.4 * b);
+      vt1.push_back(b == 0 ? 1e-7 : 0.3 * (9 - b));
+      vt2.push_back(0.1 * a);
+    }
+  const std::size_t m = r.size();
+  for (const double gm : {0.0, 1.5, 5.0, 20.0})
+    for (const double dt : {3e-4, 0.02, 0.3}) {
+      const KeplerMover mover{gm};
+      std::vector<double> r_out(m), vr_out(m), scale(m);
+      mover.advance_many(m, dt, r.data(), vr.data(), vt1.data(), vt2.data(), r_out.data(), vr_out.data(), scale.data());
+      int mismatches = 0;
+      for (std::size_t k = 0; k < m; ++k) {
+        double rk = r[k], vk = vr[k];
+        const double s = mover.advance(rk, vk, vt1[k] * vt1[k] + vt2[k] * vt2[k], dt);
+        mismatches += !(rk == r_out[k] && vk == vr_out[k] && s == scale[k]);
+      }
+      CAPTURE(gm);
+      CAPTURE(dt);
+      CHECK(mismatches == 0);
+    }
 }

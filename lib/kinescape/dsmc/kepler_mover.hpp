@@ -9,6 +9,7 @@
 // Speed: the in-plane coordinate along v_t is carried divided by v_t, so only v_t^2 is needed and a
 // step costs two square roots and two divisions (one of each without gravity).
 #include <cmath>
+#include <cstddef>
 
 namespace kinescape::dsmc {
 
@@ -19,15 +20,8 @@ struct KeplerMover {
   /// Advances a molecule at r with radial speed vr and tangential speed^2 vt2 by dt. Returns
   /// r_old / r_new: the factor that scales the tangential components (angular momentum conservation).
   [[gnu::always_inline]] double advance(double& r, double& vr, double vt2, double dt) const {
+    if (gm == 0) return straight(r, vr, vt2, dt);
     const double r_old = r;
-    if (gm == 0) {  // straight line: exact as it stands
-      const double x = r + vr * dt;
-      const double r2 = x * x + vt2 * dt * dt;
-      const double inv = 1 / std::sqrt(r2);
-      vr = (x * vr + vt2 * dt) * inv;
-      r = r2 * inv;
-      return r_old * inv;
-    }
     const double energy2 = vr * vr + vt2 - 2 * gm / r;  // twice the specific energy
     const double ang2 = r * r * vt2;                     // squared specific angular momentum
     // In-plane coordinates: x along the initial radius, y = vt * Y along the initial v_t.
@@ -70,11 +64,70 @@ struct KeplerMover {
     return r_old / r;
   }
 
+  /// advance() of molecules k < m from (r, vr, vt1, vt2) into (r_out, vr_out) and their scale factors. Kept apart
+  /// from the bookkeeping of the step so that, without gravity, the loop vectorises (square roots and divisions,
+  /// the cost of a straight flight, two at a time); the results are those of advance() bit for bit.
+  void advance_many(std::size_t m, double dt, const double* __restrict r, const double* __restrict vr,
+                    const double* __restrict vt1, const double* __restrict vt2, double* __restrict r_out,
+                    double* __restrict vr_out, double* __restrict scale) const {
+    const auto each = [&](auto move_one) {
+      for (std::size_t k = 0; k < m; ++k) {
+        double rk = r[k], vk = vr[k];
+        scale[k] = move_one(rk, vk, vt1[k] * vt1[k] + vt2[k] * vt2[k], dt);
+        r_out[k] = rk;
+        vr_out[k] = vk;
+      }
+    };
+    if (gm == 0) {
+      each(straight);
+      return;
+    }
+    // With gravity: advance()'s arithmetic for one leapfrog sub-step, the case of the collisional gas, for every
+    // molecule and without branches; scale NaN marks those that need more sub-steps or stop at a turning point,
+    // which advance() then redoes from the start.
+    const double acc2 = accuracy * accuracy, gm = this->gm;  // a local gm: the stores cannot alias it
+    for (std::size_t k = 0; k < m; ++k) {
+      const double r0 = r[k], v0 = vr[k], t2 = vt1[k] * vt1[k] + vt2[k] * vt2[k];
+      const double energy2 = v0 * v0 + t2 - 2 * gm / r0;
+      const double ang2 = r0 * r0 * t2;
+      const double rate2 = 2 * (gm / (r0 * r0 * r0) + (v0 * v0 + t2) / (r0 * r0));
+      const double f0 = gm * (0.5 * dt) / (r0 * r0 * r0);  // the first half kick (Y = 0: VY stays 1)
+      double vx = v0 - f0 * r0, VY = 1;
+      const double x = r0 + dt * vx, Y = dt;
+      const double r2 = x * x + t2 * Y * Y, rr = std::sqrt(r2);
+      const double f1 = gm * (0.5 * dt) / (r2 * rr);  // the second
+      vx -= f1 * x;
+      VY -= f1 * Y;
+      const double vr2 = energy2 + 2 * gm / rr - ang2 / r2;
+      const double redo = (rate2 * dt * dt > acc2) | (vr2 < 0) ? NAN : 0.0;
+      r_out[k] = rr;
+      vr_out[k] = std::copysign(std::sqrt(vr2), x * vx + t2 * Y * VY);
+      scale[k] = r0 / rr + redo;
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      if (!std::isnan(scale[k])) continue;
+      r_out[k] = r[k];
+      vr_out[k] = vr[k];
+      scale[k] = advance(r_out[k], vr_out[k], vt1[k] * vt1[k] + vt2[k] * vt2[k], dt);
+    }
+  }
+
   /// advance() where it takes at most 8 sub-steps, advance_exact() beyond: the cheaper of the two (measured on
   /// these machines, -O2: a leapfrog sub-step ~14 ns, an exact solve 100-190 ns).
   double advance_long(double& r, double& vr, double vt2, double dt) const {
     const double rate2 = 2 * (gm / (r * r * r) + (vr * vr + vt2) / (r * r));
     return rate2 * dt * dt > 64 * accuracy * accuracy ? advance_exact(r, vr, vt2, dt) : advance(r, vr, vt2, dt);
+  }
+
+  /// Straight flight (no gravity): exact as it stands.
+  [[gnu::always_inline]] static double straight(double& r, double& vr, double vt2, double dt) {
+    const double x = r + vr * dt;
+    const double r2 = x * x + vt2 * dt * dt;
+    const double inv = 1 / std::sqrt(r2);
+    const double scale = r * inv;
+    vr = (x * vr + vt2 * dt) * inv;
+    r = r2 * inv;
+    return scale;
   }
 
   /// The same move on the exact Kepler orbit, at a cost that does not grow with dt (for long flights through

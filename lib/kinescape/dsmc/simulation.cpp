@@ -336,16 +336,22 @@ void Simulation::move() {
       const std::size_t level_lo = std::max<std::size_t>(begin, offsets_[level_begin_cell_[level] * S]);
       const std::size_t level_hi = std::min<std::size_t>(end, offsets_[level_begin_cell_[level + 1] * S]);
       const double dt = dt_ * static_cast<double>(1u << level);
+      // The orbits of a block first, then the boundaries, cells and keys of its molecules: see advance_many().
+      constexpr std::size_t block = 256;
+      double r_new[block], vr_new[block], scale_new[block];
       for (std::size_t i = level_lo; i < level_hi; ++i) {
+        const std::size_t k = (i - level_lo) % block;
+        if (k == 0)
+          mover_.advance_many(std::min(block, level_hi - i), dt, &parts_.r[i], &parts_.vr[i], &parts_.vt1[i],
+                              &parts_.vt2[i], r_new, vr_new, scale_new);
         if (zoned) {
           while (offsets_[(from + 1) * S] <= i) ++from;
           z = zone_factor_[from];
         }
-        double r = parts_.r[i], vr = parts_.vr[i];
-        const double vt2 = parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i];
-        double scale = mover_.advance(r, vr, vt2, dt);
+        double r = r_new[k], vr = vr_new[k], scale = scale_new[k];
+        const auto vt2 = [&] { return parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i]; };
         if (!(r >= 1 && r < r1)) {  // left the domain through a boundary (the rare case)
-          double vt = std::sqrt(vt2) * scale;
+          double vt = std::sqrt(vt2()) * scale;
           const double vt_moved = vt;
           const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
           if (fate != Fate::stays) {
@@ -358,13 +364,14 @@ void Simulation::move() {
         if (cell_level_[cell] != level) {  // only with cell-local steps, and only at a level boundary
           r = parts_.r[i];
           vr = parts_.vr[i];
-          double vt = std::sqrt(vt2);
+          const double vt_start = std::sqrt(vt2());
+          double vt = vt_start;
           const Fate fate = cross_level(r, vr, vt, static_cast<int>(level), cell_level_[cell], streams_[t]);
           if (fate != Fate::stays) {
             leaves(i, fate, r, vr, vt);
             continue;
           }
-          scale = vt2 > 0 ? vt / std::sqrt(vt2) : 1.0;
+          scale = vt_start > 0 ? vt / vt_start : 1.0;
           cell = mesh_.locate(r);
         }
         if (r >= launch_radius && parts_.r[i] < launch_radius)
