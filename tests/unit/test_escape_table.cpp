@@ -439,3 +439,17 @@ TEST_CASE("regime boundaries are the crossings of the table's own plateau and Je
   CHECK_FALSE(none.jeans_like_start.has_value());
   CHECK(classify(20, none) == Regime::transition);
 }
+
+TEST_CASE("a subsonic corner without an exobase inside its domain is flagged, a supersonic one is not") {
+  // Corners at lambda0 = 1 (supersonic outflow: no exobase needed) and 3 (subsonic: R1 acts as the exobase).
+  EscapeTable t = synthetic({1, 3}, {1e-3, 1e-2}, [](double l, double) { return -l; });
+  CHECK_FALSE(t.interpolate(2, 3e-3).exobase_beyond_r1);
+  for (auto& p : t.points)
+    if (p.lambda0 == 1) p.r_exo = std::nan("");
+  CHECK_FALSE(t.interpolate(2, 3e-3).exobase_beyond_r1);
+  CHECK_FALSE(t.interpolate(1, 3e-3).exobase_beyond_r1);
+  for (auto& p : t.points)
+    if (p.lambda0 == 3 && p.kn0 == 1e-3) p.r_exo = std::nan("");
+  CHECK(t.interpolate(2, 3e-3).exobase_beyond_r1);
+  CHECK_FALSE(t.interpolate(2, 1e-2).exobase_beyond_r1);  // the cell's corners at Kn0 = 1e-2 only
+}

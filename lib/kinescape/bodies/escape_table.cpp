@@ -454,6 +454,9 @@ Interpolation EscapeTable::interpolate(double lambda0, double kn0) const {
       energy_ok = energy_ok && p.energy > 0;
       if (energy_ok) fe += w * std::log(p.energy);
       r.steady = r.steady && p.steady;
+      // Below the isentropic limit (10/3) T*/T0 = 2.07 (T* = 0.62 T0) the outflow can be supersonic, and then R1
+      // needs no exobase below it (zero gravity: R1 = 5 and 10 agree).
+      r.exobase_beyond_r1 = r.exobase_beyond_r1 || (p.lambda0 > 10.0 / 3 * 0.62 && !(p.r_exo > 0));
     }
   r.phi = std::exp(f);
   r.phi_jeans = jeans_ok ? std::exp(fj) : nan;

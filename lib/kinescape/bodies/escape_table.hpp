@@ -66,6 +66,10 @@ struct Interpolation {
   double phi_jeans = 0;      ///< Jeans rate at the nominal exobase / Phi00, interpolated likewise; NaN if a corner has none
   double energy = 0;         ///< energy escape rate / (Phi00 k T0), interpolated likewise
   bool steady = true;        ///< every corner was steady
+  /// A corner above the isentropic limit (subsonic outflow) has no exobase inside its run's domain: the exit rule at
+  /// R1 then acts as an exobase placed too low, and its rate reads low (R1 = 12 by 8% at lambda0 = 3, Kn0 = 0.01;
+  /// paper.md, "R1 check").
+  bool exobase_beyond_r1 = false;
 };
 
 /// The table as stored in table.dat.
