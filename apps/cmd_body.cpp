@@ -163,9 +163,11 @@ Rate from_table(const bodies::EscapeTable& table, const std::string& path, const
   r.source = "table-interpolation";
   if (!v.steady) r.warnings.push_back("a table point used here was NOT steady (see table show)");
   if (v.exobase_beyond_r1)
-    r.warnings.push_back("a table point used here (lambda0 above 2.07) has no exobase inside its run's R1: its rate "
-                         "reads low, by 8% at lambda0 = 3, Kn0 = 0.01 with R1 = 12 against R1 = 100 (paper.md, R1 check); "
-                         "not in the error; --run gives a fresh run at R1 = 40");
+    r.warnings.push_back("a table point used here (lambda0 above the isentropic limit " +
+                         format("%.3g", analytic::isentropic_lambda0_max(bodies::RegimeCriteria{}.sonic_temperature)) +
+                         ") has no exobase inside its run's R1: its rate reads low (Kn0 = 0.01, R1 = 12 against 100: "
+                         "by 23% at lambda0 = 2.5, 8% at 3; paper.md, R1 check), not in the error; --run gives a fresh "
+                         "run at R1 = 40");
   for (const auto& [name, e] : {std::pair{"lambda0", v.interp_err_lambda0}, std::pair{"Kn0", v.interp_err_kn0}})
     if (std::isnan(e))
       r.warnings.push_back(std::string("the interpolation error along ") + name +

@@ -1,6 +1,8 @@
 #include "kinescape/bodies/escape_table.hpp"
+#include "kinescape/bodies/regime.hpp"
 
 #include "kinescape/analytic/barometric.hpp"
+#include "kinescape/analytic/isentropic.hpp"
 #include "kinescape/analytic/jeans.hpp"
 #include "kinescape/error.hpp"
 #include "kinescape/io/text.hpp"
@@ -442,6 +444,9 @@ Interpolation EscapeTable::interpolate(double lambda0, double kn0) const {
   const double wx[] = {1 - bx.t, bx.t}, wy[] = {1 - by.t, by.t};
   double f = 0, var = 0, fj = 0, fe = 0;
   bool jeans_ok = true, energy_ok = true;
+  // Below the isentropic limit (10/3) T*/T0 the outflow can be supersonic, and then R1 needs no exobase below it
+  // (zero gravity: R1 = 5 and 10 agree).
+  const double subsonic_above = analytic::isentropic_lambda0_max(RegimeCriteria{}.sonic_temperature);
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
       if ((a == 1 && bx.lo == bx.hi) || (b == 1 && by.lo == by.hi)) continue;
@@ -454,9 +459,7 @@ Interpolation EscapeTable::interpolate(double lambda0, double kn0) const {
       energy_ok = energy_ok && p.energy > 0;
       if (energy_ok) fe += w * std::log(p.energy);
       r.steady = r.steady && p.steady;
-      // Below the isentropic limit (10/3) T*/T0 = 2.07 (T* = 0.62 T0) the outflow can be supersonic, and then R1
-      // needs no exobase below it (zero gravity: R1 = 5 and 10 agree).
-      r.exobase_beyond_r1 = r.exobase_beyond_r1 || (p.lambda0 > 10.0 / 3 * 0.62 && !(p.r_exo > 0));
+      r.exobase_beyond_r1 = r.exobase_beyond_r1 || (p.lambda0 > subsonic_above && !(p.r_exo > 0));
     }
   r.phi = std::exp(f);
   r.phi_jeans = jeans_ok ? std::exp(fj) : nan;

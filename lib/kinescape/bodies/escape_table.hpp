@@ -67,8 +67,8 @@ struct Interpolation {
   double energy = 0;         ///< energy escape rate / (Phi00 k T0), interpolated likewise
   bool steady = true;        ///< every corner was steady
   /// A corner above the isentropic limit (subsonic outflow) has no exobase inside its run's domain: the exit rule at
-  /// R1 then acts as an exobase placed too low, and its rate reads low (R1 = 12 by 8% at lambda0 = 3, Kn0 = 0.01;
-  /// paper.md, "R1 check").
+  /// R1 then acts as an exobase placed too low, and its rate reads low (R1 = 12 by 23% at lambda0 = 2.5, 8% at 3,
+  /// Kn0 = 0.01; paper.md, "R1 check").
   bool exobase_beyond_r1 = false;
 };
 
