@@ -29,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* usage =
-    "Usage: kinescape body NAME [--table FILE] [--allow-extrapolation] [--run [--threads N] [--target-error E] [--out DIR]]\n"
+    "Usage: kinescape body NAME [--table FILE] [--allow-extrapolation] [--run [--threads N] [--target-error E] [--r1 R] [--out DIR]]\n"
     "       kinescape body --gm GM|--mass M --radius R --r0 R0 --t0 T0 --n0 N0 --species NAME [same options]\n"
     "       kinescape body --list\n"
     "  lambda0, Kn0, the escape regime and the escape rate (molecules/s, amu/s, kg/s) with its uncertainty,\n"
@@ -165,9 +165,9 @@ Rate from_table(const bodies::EscapeTable& table, const std::string& path, const
   if (v.exobase_beyond_r1)
     r.warnings.push_back("a table point used here (lambda0 above the isentropic limit " +
                          format("%.3g", analytic::isentropic_lambda0_max(bodies::RegimeCriteria{}.sonic_temperature)) +
-                         ") has no exobase inside its run's R1: its rate reads low (Kn0 = 0.01, R1 = 12 against 100: "
-                         "by 23% at lambda0 = 2.5, 8% at 3; paper.md, R1 check), not in the error; --run gives a fresh "
-                         "run at R1 = 40");
+                         ") has no exobase inside its run's R1: its rate may read low (Kn0 = 0.01 against R1 = 100: R1 = 12 "
+                         "by 23% at lambda0 = 2.5 and 8% at 3, R1 = 40 by 5% and 2%; paper.md, R1 check), not in the "
+                         "error; `--run --r1 100` gives a fresh run in a larger domain");
   for (const auto& [name, e] : {std::pair{"lambda0", v.interp_err_lambda0}, std::pair{"Kn0", v.interp_err_kn0}})
     if (std::isnan(e))
       r.warnings.push_back(std::string("the interpolation error along ") + name +
@@ -183,6 +183,8 @@ std::optional<Rate> from_run(const ScaledCase& s, const po::variables_map& vm) {
   c.threads = vm["threads"].as<int>();
   c.target_error = vm["target-error"].as<double>();
   c.max_time = vm["max-time"].as<double>();
+  c.r1 = vm["r1"].as<double>();
+  dsmc::RunConfig(c).resolve();  // a bad option is one line before any output directory is made
   const std::string out = vm["out"].as<std::string>();
   std::cerr << "kinescape body: DSMC run at lambda0 = " << s.lambda0 << ", Kn0 = " << s.kn0 << " into " << out
             << " (threads " << c.threads << ", target error " << c.target_error << ")\n";
@@ -223,6 +225,7 @@ int run_body(int argc, char** argv) {
       ("threads", po::value<int>()->default_value(1), "with --run: threads")
       ("target-error", po::value<double>()->default_value(d.target_error), "with --run: stop when sigma(Phi)/Phi <= E")
       ("max-time", po::value<double>()->default_value(0), "with --run: wall-clock limit in seconds (0: none)")
+      ("r1", po::value<double>()->default_value(0), "with --run: outer boundary in units of R0 (0: 40, or 6 for lambda0 >= 12)")
       ("out", po::value<std::string>()->default_value("body-run"), "with --run: output directory")
       ("gm", po::value<double>(), "described body: G M [m^3 s^-2]")
       ("mass", po::value<std::string>(), "described body: mass (kg, g, M_earth)")

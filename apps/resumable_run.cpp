@@ -52,10 +52,12 @@ int run_resumable(const std::string& who, const std::string& dir, const std::vec
   for (auto& w : words) argv.push_back(w.data());
   argv.push_back(nullptr);
   std::ostringstream quiet;  // `run` names its run.json on stdout; the caller reports its own outputs
-  auto* saved = std::cout.rdbuf(quiet.rdbuf());
-  const int status = run_run(static_cast<int>(words.size()), argv.data());
-  std::cout.rdbuf(saved);
-  return status;
+  // Restored however run_run ends: a bad configuration throws, and std::cout must not outlive `quiet`'s buffer.
+  struct Restore {
+    std::streambuf* saved;
+    ~Restore() { std::cout.rdbuf(saved); }
+  } restore{std::cout.rdbuf(quiet.rdbuf())};
+  return run_run(static_cast<int>(words.size()), argv.data());
 }
 
 int run_from_config(const std::string& who, const dsmc::RunConfig& config, const std::string& dir) {

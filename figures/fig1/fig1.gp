@@ -6,10 +6,15 @@ run(v) = sprintf("lambda@%s/profile.dat", v)
 n_values = words(lambda_values)
 colour(i) = word("#1f4e9c #2ca02c #d62728 #9467bd #ff7f0e #000000 #8c564b #17becf", i)
 kn0 = lambda_0_kn0
-r_max = lambda_0_r1
-# A legend entry names its run's Kn0 where the profile runs that value at another Kn0 than the title's.
+r1 = lambda_0_r1
+r_max = lambda_r1_max
+# A legend entry names its run's Kn0 and R1 where the profile runs that value at another Kn0 or R1 than the title's.
 kn0_of(i) = real(word(lambda_kn0s, i))
-label(i) = sprintf("{/Symbol l}_0 = %s", word(lambda_values, i)) . (kn0_of(i) != kn0 && kn0_of(i) == kn0_of(i) ? sprintf(" (Kn_0 = %g)", kn0_of(i)) : "")
+r1_of(i) = real(word(lambda_r1s, i))
+kn0_note(i) = kn0_of(i) != kn0 && kn0_of(i) == kn0_of(i) ? sprintf("Kn_0 = %g", kn0_of(i)) : ""
+r1_note(i) = r1_of(i) != r1 && r1_of(i) == r1_of(i) ? sprintf("R_1 = %g", r1_of(i)) : ""
+notes(i) = kn0_note(i) . (strlen(kn0_note(i)) * strlen(r1_note(i)) > 0 ? ", " : "") . r1_note(i)
+label(i) = sprintf("{/Symbol l}_0 = %s", word(lambda_values, i)) . (strlen(notes(i)) > 0 ? " (" . notes(i) . ")" : "")
 # The first three values of the sweep are 0, 1, 2: the isentropic tables the declaration draws.
 iso(i) = sprintf("isentropic_%s.dat", word(lambda_values, i))
 

@@ -11,9 +11,11 @@ kn0 = lambda_0_kn0
 # A profile may run some lambda0 at another Kn0 (standard: the transition at 0.01): those points are open.
 stats "lambda.dat" u 3 nooutput
 kn0_other = STATS_min != kn0 ? STATS_min : STATS_max
-other_title = kn0_other != kn0 ? sprintf("DSMC at Kn_0 = %g", kn0_other) : ""
 at_kn0(y) = $3 == kn0 ? y : NaN
 at_other(y) = $3 != kn0 ? y : NaN
+r1_other = NaN
+if (kn0_other != kn0) { stats "lambda.dat" u (at_other($4)) nooutput; r1_other = STATS_max }
+other_title = kn0_other != kn0 ? sprintf("DSMC at Kn_0 = %g, R_1 = %g", kn0_other, r1_other) : ""
 
 set xrange [-0.3:l_max + 0.5]
 set key spacing 1.15 samplen 2.5

@@ -39,6 +39,8 @@ kinescape_cli_test(body_described EXIT 0 REGEX "Phi/Phi00 +0.00180271\n"
 kinescape_cli_test(body_run EXIT 0 REGEX "source of the rate +dsmc-run\n +Phi/Phi00 +(0.9|1.0)"
   ARGS body --gm 1 --radius 1km --r0 1km --t0 100K --n0 9.96e14 --species N2-paper --run --target-error 0.05
        --out ${CMAKE_CURRENT_BINARY_DIR}/body_run --table ${body_table})
+kinescape_cli_test(body_run_bad_r1 EXIT 2 REGEX "r1 = 0.5 is out of range \\(accepted: r1 > 1, or 0 for the default\\)" ONE_LINE
+  ARGS body pluto-solar-medium --run --r1 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/body_run_bad --catalogue ${body_catalogue})
 # Beyond the table only when asked, and labelled.
 kinescape_cli_test(body_beyond_table EXIT 2
   REGEX "lambda0 = 22.95 is beyond the escape table .* \\(accepted: 0 <= lambda0 <= 15\\). give --allow-extrapolation for the labelled Jeans extrapolation, or --run"

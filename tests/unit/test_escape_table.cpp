@@ -453,3 +453,24 @@ TEST_CASE("a subsonic corner without an exobase inside its domain is flagged, a 
   CHECK(t.interpolate(2, 3e-3).exobase_beyond_r1);
   CHECK_FALSE(t.interpolate(2, 1e-2).exobase_beyond_r1);  // the cell's corners at Kn0 = 1e-2 only
 }
+
+TEST_CASE("a row holds the runs of its largest R1: a larger domain replaces a smaller one, a smaller one is left out") {
+  const fs::path dir = scratch("r1");
+  dsmc::RunConfig small = config_at(3, 0.01), large = small;
+  small.r1 = 12;
+  large.r1 = 40;
+  large.seed = 2;
+  write_run(dir / "runs" / "r12", fake_run(small, 0.100, 0.001));
+  write_run(dir / "runs" / "r40", fake_run(large, 0.107, 0.002));
+  EscapeTable t;
+  add_runs(t, std::vector<std::string>{(dir / "runs" / "r12").string()}, dir.string());
+  const auto lines = add_runs(t, std::vector<std::string>{(dir / "runs" / "r40").string()}, dir.string());
+  REQUIRE(t.points.size() == 1);
+  CHECK(t.points.front().sources == std::vector<std::string>{"runs/r40"});
+  CHECK(t.points.front().phi == 0.107);
+  CHECK(lines.front().find("(dropped runs/r12: R1 = 12 below the row's 40)") != std::string::npos);
+  // Offered again, the R1 = 12 run stays out and the row is unchanged.
+  const auto again = add_runs(t, std::vector<std::string>{(dir / "runs" / "r12").string()}, dir.string());
+  CHECK(t.points.front().sources == std::vector<std::string>{"runs/r40"});
+  CHECK(again.front().find("(left out runs/r12: R1 = 12 below the row's 40)") != std::string::npos);
+}

@@ -320,6 +320,11 @@ TEST_CASE("vdf_peak: the most probable speed of a binned shifted Maxwellian, abs
   const auto peak = measure("vdf_peak", {{"r", "2"}}, dir);
   CHECK(std::abs(peak.value - u) < 0.02 * width);
   CHECK(peak.r == 2);
+  // The default window is one local thermal width, sqrt(T_par / 2) C0 = 0.707 C0 at T_par = T0; half_width overrides it.
+  CHECK(contains(peak.detail, "quadratic over +- 0.707107 C0"));
+  const auto narrow = measure("vdf_peak", {{"r", "2"}, {"half_width", "0.3"}}, dir);
+  CHECK(contains(narrow.detail, "quadratic over +- 0.3 C0"));
+  CHECK(std::abs(narrow.value - u) < 0.02 * width);
   const auto over_u = measure("vdf_peak", {{"r", "2"}, {"relative_to", "u"}}, dir);
   CHECK(over_u.value == Approx(peak.value / u).epsilon(1e-6).scale(0));
   CHECK(std::abs(over_u.value - 1) < 0.02 * width / u);

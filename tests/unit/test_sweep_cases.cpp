@@ -44,6 +44,17 @@ TEST_CASE("a sweep expands its values into the run template, with per-value over
   CHECK(replica_name(cases[2], 1) == "free");
 }
 
+TEST_CASE("a sweep value may take its own replicas (replicas.<value>), as it takes its own run line") {
+  const auto cases = read_sweep_cases(
+      write_profile("[sweep lambda]\nvalues = 3 10\nrun = --lambda0 {} --kn0 3e-3\nreplicas.10 = 4\n"));
+  REQUIRE(cases.size() == 2);
+  CHECK(cases[0].replicas == 1);
+  CHECK(cases[1].replicas == 4);
+  CHECK(replica_name(cases[1], 4) == "lambda@10.4");
+  CHECK(error_of("[sweep a]\nvalues = 1 2\nrun = --lambda0 {}\nreplicas.2 = x\n") ==
+        "test_sweep_cases_profile.ini:4: [sweep a] replicas.2 = 'x' (accepted: 1, 2, ...)");
+}
+
 TEST_CASE("malformed profiles are one-line errors naming the file and line") {
   CHECK(error_of("[figure]\ntitle = x\n") ==
         "test_sweep_cases_profile.ini:1: section [figure] (accepted: [sweep NAME] or [case NAME])");

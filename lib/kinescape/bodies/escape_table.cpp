@@ -517,13 +517,24 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
     std::vector<nlohmann::json> trajectories;  // of runs
     std::vector<std::size_t> listed;           // each kept run's index in t.sources
     std::string dropped;
+    const auto dir_of = [&](const std::string& s) { return fs::path(s).is_absolute() ? fs::path(s) : fs::path(table_dir) / s; };
+    const auto r1_of = [](const nlohmann::json& run) { return run.at("config").at("r1").get<double>(); };
+    // A row estimates the escape rate of one domain, its largest R1: where the gas is still collisional at R1
+    // a smaller domain reads low (paper.md, "R1 check"), so runs with a smaller R1 leave the row.
+    double r1 = 0;
+    for (const auto& s : t.sources) r1 = std::max(r1, r1_of(read_run_json(dir_of(s))));
     for (std::size_t k = 0; k < t.sources.size(); ++k) {
       const std::string& s = t.sources[k];
-      const fs::path dir = fs::path(s).is_absolute() ? fs::path(s) : fs::path(table_dir) / s;
+      const fs::path dir = dir_of(s);
       const nlohmann::json run = read_run_json(dir);
       // A run the row held before its bias became known leaves it when the row is next touched.
       if (k < t.inherited && !known_bias_of_run(run).empty()) {
         dropped += " (dropped " + s + ": known bias)";
+        continue;
+      }
+      if (r1_of(run) < r1) {
+        dropped += " (" + std::string(k < t.inherited ? "dropped " : "left out ") + s + ": R1 = " +
+                   format("%g", r1_of(run)) + " below the row's " + format("%g", r1) + ")";
         continue;
       }
       TablePoint p = point_from_run(run, dir.string());

@@ -281,7 +281,10 @@ Measured isentropic_ratio(const Request& q, const fs::path& run_dir) {
 }
 
 Measured vdf_peak(const Request& q, const fs::path& run_dir) {
-  // Most probable v_par: vertex of a quadratic fitted around the highest bin of the histogram.
+  // Most probable v_par: vertex of a quadratic fitted around the highest bin of the histogram, over +- one local
+  // thermal width sqrt(kT_par/m) = sqrt(T_par/2) C0 unless half_width says otherwise: a fixed width in C0 would be a
+  // narrow, noise-led window where the gas is hot (lambda0 = 10 at r = 10: +- 0.3 C0 was 0.56 widths, and four seeds
+  // put the vertex from -0.29 to +0.24 C0 on a flat top) and a wide, skewed one where the flow is cold.
   const CaseData c = load_case(run_dir);
   const double at = q.number("r");
   const fs::path file = run_dir / ("vdf_r" + format("%g", at) + ".dat");
@@ -289,7 +292,9 @@ Measured vdf_peak(const Request& q, const fs::path& run_dir) {
   const Table vdf = Table::read(file.string());
   const auto v = vdf.column("v_C0"), f = vdf.column("f");
   const auto top = static_cast<std::size_t>(std::max_element(f.begin(), f.end()) - f.begin());
-  const double width = q.number("half_width", 0.3);
+  const double width = q.parameters.contains("half_width")
+                           ? q.number("half_width")
+                           : std::sqrt(std::max(0.0, fit_column(c, "Tpar_T0", at, 0.05 * at).value) / 2);
   const LocalFit fit = local_quadratic_fit(v, f, v[top], width);
   if (!(fit.curvature < 0)) throw InputError(q.id + ": the histogram of case '" + c.name + "' has no rounded peak");
   const double peak = v[top] - fit.slope / (2 * fit.curvature), peak_err = fit.slope_err / (2 * std::abs(fit.curvature));
@@ -365,8 +370,8 @@ const std::vector<Quantity>& table() {
       {{"vdf_peak",
         {"case", "r"},
         {"half_width", "relative_to"},
-        "most probable v_par (C0) of vdf_r<r>.dat (quadratic over +- half_width, 0.3 C0); relative_to = u divides "
-        "by the bulk speed there"},
+        "most probable v_par (C0) of vdf_r<r>.dat (quadratic over +- half_width, default the local thermal width "
+        "sqrt(T_par / 2) C0 of the profile at r); relative_to = u divides by the bulk speed there"},
        vdf_peak},
   };
   return list;

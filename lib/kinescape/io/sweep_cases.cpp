@@ -10,12 +10,14 @@ namespace kinescape::io {
 
 namespace {
 
-int replicas_of(const IniSection& s, const std::string& source) {
-  const auto it = s.entries.find("replicas");
+/// The section's `key` (a sweep value's own `replicas.<value>`, else `replicas`), 1 when neither is set.
+int replicas_of(const IniSection& s, const std::string& key, const std::string& source) {
+  auto it = s.entries.find(key);
+  if (it == s.entries.end()) it = s.entries.find("replicas");
   if (it == s.entries.end()) return 1;
   const std::string& v = it->second.value;
   if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || v == "0" || v.size() > 6)
-    throw InputError(source + ":" + std::to_string(it->second.line) + ": [" + s.id + "] replicas = '" + v +
+    throw InputError(source + ":" + std::to_string(it->second.line) + ": [" + s.id + "] " + it->first + " = '" + v +
                      "' (accepted: 1, 2, ...)");
   return std::stoi(v);
 }
@@ -40,16 +42,15 @@ std::vector<SweepCase> read_sweep_cases(const std::string& path) {
     if (name.empty() || (words >> extra))
       throw InputError(path + ":" + std::to_string(s.line) + ": section [" + s.id +
                        "] (accepted: [sweep NAME] or [case NAME])");
-    const int replicas = replicas_of(s, path);
     if (kind == "case") {
-      cases.push_back({name, entry(s, "run", path), replicas});
+      cases.push_back({name, entry(s, "run", path), replicas_of(s, "replicas", path)});
     } else if (kind == "sweep") {
       std::istringstream values(entry(s, "values", path));
       for (std::string v; values >> v;) {
         const auto specific = s.entries.find("run." + v);
         std::string args = specific != s.entries.end() ? specific->second.value : entry(s, "run", path);
         for (std::size_t at; (at = args.find("{}")) != std::string::npos;) args.replace(at, 2, v);
-        cases.push_back({name + "@" + v, args, replicas});
+        cases.push_back({name + "@" + v, args, replicas_of(s, "replicas." + v, path)});
       }
     } else {
       throw InputError(path + ":" + std::to_string(s.line) + ": section [" + s.id +
