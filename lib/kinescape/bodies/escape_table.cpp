@@ -521,12 +521,16 @@ std::vector<std::string> add_runs(EscapeTable& table, std::span<const std::strin
     const auto r1_of = [](const nlohmann::json& run) { return run.at("config").at("r1").get<double>(); };
     // A row estimates the escape rate of one domain, its largest R1: where the gas is still collisional at R1
     // a smaller domain reads low (paper.md, "R1 check"), so runs with a smaller R1 leave the row.
+    std::vector<nlohmann::json> run_files;  // of t.sources, read once
     double r1 = 0;
-    for (const auto& s : t.sources) r1 = std::max(r1, r1_of(read_run_json(dir_of(s))));
+    for (const auto& s : t.sources) {
+      run_files.push_back(read_run_json(dir_of(s)));
+      r1 = std::max(r1, r1_of(run_files.back()));
+    }
     for (std::size_t k = 0; k < t.sources.size(); ++k) {
       const std::string& s = t.sources[k];
       const fs::path dir = dir_of(s);
-      const nlohmann::json run = read_run_json(dir);
+      const nlohmann::json& run = run_files[k];
       // A run the row held before its bias became known leaves it when the row is next touched.
       if (k < t.inherited && !known_bias_of_run(run).empty()) {
         dropped += " (dropped " + s + ": known bias)";
