@@ -30,12 +30,6 @@ double estimated_density(double lambda0, double r) {
   return std::min(analytic::barometric_density(lambda0, r), 1.0 / (r * r));
 }
 
-/// Contiguous ranges [begin, end) of n items split into `parts` nearly equal chunks.
-std::pair<std::size_t, std::size_t> chunk(std::size_t n, int parts, int i) {
-  const std::size_t p = static_cast<std::size_t>(parts), k = static_cast<std::size_t>(i);
-  return {n * k / p, n * (k + 1) / p};
-}
-
 /// Standard error of the mean of independent values.
 double sample_error(const std::vector<double>& v) {
   const auto n = static_cast<double>(v.size());
@@ -307,8 +301,9 @@ void Simulation::move() {
   const auto S = static_cast<std::uint32_t>(config_.subcells);
   const double launch_radius = probing() ? probes_.radius() : INFINITY;  // no launches when not probing
   const bool zoned = cell_zone_.back() > 0;
+  partition_threads();
   team_->run([&](int t) {
-    const auto [begin, end] = chunk(n, T, t);
+    const auto [begin, end] = thread_range(t, n);
     double my_esc = 0, my_esc_energy = 0, my_abs = 0;  // per thread, written back once (no false sharing)
     auto& launches = probes_.launches(t);
     auto& clones = clones_[static_cast<std::size_t>(t)];
@@ -508,13 +503,14 @@ void Simulation::sort() {
   const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
   const std::size_t n = parts_.size();
   hist_.resize(T);
+  partition_threads();
   team_->run([&](int t) {
-    const auto [begin, end] = chunk(n, T, t);
+    const auto [begin, end] = thread_range(t, n);
     auto& h = hist_[t];
     h.assign(keys + 1, 0);
     for (std::size_t i = begin; i < end; ++i) ++h[std::min(key_[i], keys)];
   });
-  // Exclusive prefix over (key, chunk) so each chunk scatters into its own slots: deterministic.
+  // Exclusive prefix over (key, thread) so each thread scatters into its own slots: deterministic.
   std::uint32_t running = 0;
   offsets_.assign(keys + 1, 0);
   for (std::uint32_t k = 0; k <= keys; ++k) {
@@ -528,7 +524,7 @@ void Simulation::sort() {
   const std::size_t live = offsets_[keys];
   scratch_.resize(live);
   team_->run([&](int t) {
-    const auto [begin, end] = chunk(n, T, t);
+    const auto [begin, end] = thread_range(t, n);  // as in the count: thread_begin_ is still the old order's
     auto& h = hist_[t];
     for (std::size_t i = begin; i < end; ++i) {
       const std::uint32_t k = key_[i];
@@ -544,28 +540,50 @@ void Simulation::sort() {
   key_.resize(live);
 }
 
+void Simulation::partition_threads() {
+  // One contiguous range of cells per thread, of about equal molecules, the same in every phase: a thread moves,
+  // sorts and collides the molecules it worked in the phase before, still in its core's cache. (Measured at
+  // lambda0 = 0, Kn0 = 1e-3: a collide split of its own, balanced by collision work, made the next move 20-40%
+  // slower, and 16 interleaved blocks per thread, which balanced every phase, made the move 30% slower; the
+  // first thread, holding the dense cells, has about twice the collide work of the second.) Without a sorted
+  // order for the current mesh (before the first sort, after a new mesh) the ranges are equal in indices.
+  const auto T = static_cast<std::size_t>(config_.threads);
+  const auto S = static_cast<std::uint32_t>(config_.subcells);
+  const std::uint32_t cells = mesh_.cells();
+  const bool sorted = offsets_.size() == cells * S + 1 && offsets_.back() <= parts_.size();
+  const std::size_t total = sorted ? offsets_.back() : parts_.size();
+  thread_cell_.assign(T + 1, cells);
+  thread_begin_.assign(T + 1, total);
+  thread_cell_[0] = 0;
+  thread_begin_[0] = 0;
+  std::uint32_t c = 0;
+  for (std::size_t t = 1; t < T; ++t) {
+    const std::size_t target = total * t / T;
+    if (!sorted) {
+      thread_begin_[t] = target;
+      continue;
+    }
+    while (c < cells && offsets_[c * S] < target) ++c;
+    thread_cell_[t] = c;
+    thread_begin_[t] = offsets_[c * S];
+  }
+}
+
+std::pair<std::size_t, std::size_t> Simulation::thread_range(int t, std::size_t n) const {
+  const auto k = static_cast<std::size_t>(t);
+  return {thread_begin_[k], k + 1 == thread_begin_.size() - 1 ? n : thread_begin_[k + 1]};
+}
+
 void Simulation::collide_and_sample() {
   const int T = config_.threads;
   const auto S = static_cast<std::uint32_t>(config_.subcells);
-  const std::uint32_t cells = mesh_.cells();
   const auto cell_begin = [&](std::uint32_t c) { return offsets_[c * S]; };
-  // Balanced contiguous cell ranges: equal numbers of molecules per chunk.
-  std::vector<std::uint32_t> first_cell(T + 1, cells);
-  first_cell[0] = 0;
-  {
-    std::uint32_t c = 0;
-    const double total = static_cast<double>(parts_.size());
-    for (int t = 1; t < T; ++t) {
-      const double target = total * t / T;
-      while (c < cells && cell_begin(c) < target) ++c;
-      first_cell[t] = c;
-    }
-  }
+  partition_threads();
   std::vector<double> coll(T, 0);
   team_->run([&](int t) {
     Engine& rng = streams_[t];
     double my_coll = 0;
-    for (std::uint32_t c = first_cell[t]; c < first_cell[t + 1]; ++c) {
+    for (std::uint32_t c = thread_cell_[t]; c < thread_cell_[t + 1]; ++c) {
       const std::uint32_t begin = cell_begin(c), end = offsets_[(c + 1) * S];
       if (config_.collisions) {
         // A weight zone's copies of one molecule sit at one radius: a sub-cell holding them would give its

@@ -149,6 +149,11 @@ class Simulation {
   /// way (measured: cells beside level boundaries 2% low in free molecular flow).
   Fate cross_level(double& r, double& vr, double& vt, int level, int to, Engine& rng) const;
   void sort();
+  /// The work split of the parallel phases (move, sort, collide) from the sorted order (offsets_).
+  void partition_threads();
+  /// The molecules thread t works in a phase over n: its cells' of the sorted order, and for the last thread
+  /// also those appended since the sort.
+  std::pair<std::size_t, std::size_t> thread_range(int t, std::size_t n) const;
   /// cell * subcells + sub-cell of r (lo(cell) <= r < hi(cell)); a multiply, no division (hot path).
   std::uint32_t sort_key(std::uint32_t cell, double r) const {
     const auto S = static_cast<std::uint32_t>(config_.subcells);
@@ -179,6 +184,8 @@ class Simulation {
   std::vector<double> sub_scale_;       // per cell: subcells / width
   std::vector<std::vector<std::uint32_t>> hist_;  // per chunk: key counts (sort scratch)
   std::vector<NtcState> ntc_;
+  std::vector<std::uint32_t> thread_cell_;  // per thread: first cell it works, and cells
+  std::vector<std::size_t> thread_begin_;   // per thread: its first molecule, and the end of the sorted ones
   std::unique_ptr<ThreadTeam> team_;    // config_.threads threads for the parallel phases of a step
   std::vector<Engine> streams_;         // one per thread
   Engine source_stream_;
