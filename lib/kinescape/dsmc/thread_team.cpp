@@ -16,11 +16,11 @@ void cpu_relax() {
 #endif
 }
 
-/// Waits until `value` differs from `old`: spins for about 250 us, then sleeps on the atomic.
+/// Waits until `value` differs from `old`: spins for about 50 us, then sleeps on the atomic.
 template <class T>
 T wait_while_equal(const std::atomic<T>& value, T old) {
   using clock = std::chrono::steady_clock;
-  const auto deadline = clock::now() + std::chrono::microseconds(250);
+  const auto deadline = clock::now() + std::chrono::microseconds(50);
   for (int k = 0;; ++k) {
     const T now = value.load(std::memory_order_acquire);
     if (now != old) return now;

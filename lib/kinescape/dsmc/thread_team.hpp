@@ -6,10 +6,8 @@
 // libgomp's waiting threads either spin without bound (stalling everything else on a shared 2-core
 // machine: measured 40x slower beside two busy processes) or sleep in the kernel, whose wake-up on these
 // virtual machines cost ~40 us a phase (measured: 2 threads slower than 1 at lambda0 = 10, Kn0 = 0.01).
-// Here a waiting thread spins for a bounded ~250 us, then sleeps on the atomic (a futex): fast hand-offs
-// between back-to-back phases, and no more than that wasted per wait when the cores are shared. (50 us let
-// the second thread fall asleep while the first finished its denser cells and the step's serial part:
-// 2.5% slower at lambda0 = 0, Kn0 = 1e-3; 2000 us gained nothing over 300.)
+// Here a waiting thread spins for a bounded ~50 us, then sleeps on the atomic (a futex): fast hand-offs
+// between back-to-back phases, and no more than that wasted per wait when the cores are shared.
 #include <atomic>
 #include <cstdint>
 #include <thread>
