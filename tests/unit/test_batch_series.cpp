@@ -61,3 +61,56 @@ TEST_CASE("batch series: a correlation spanning many batches widens the error to
   // largest of them stays close to it.
   CHECK(white.standard_error() == doctest::Approx(0.0022).epsilon(0.3).scale(0));
 }
+
+TEST_CASE("batch series: the running sums give the error and autocorrelation of a direct two-pass computation") {
+  // 1000 AR(1) values (rho = 0.5) around 1e-4 with a 30% scatter, as escape-rate batches are: the running sums
+  // must agree with the textbook formulas to round-off, asked after every value, after clear() and after
+  // values were shortened directly.
+  boost::random::mt19937 rng(11);
+  boost::random::normal_distribution<double> noise(0.0, 1.0);
+  BatchSeries s;
+  const auto direct = [](const std::vector<double>& v) {
+    const auto n = static_cast<double>(v.size());
+    double m = 0;
+    for (double x : v) m += x / n;
+    double s2 = 0, lag = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      s2 += (v[i] - m) * (v[i] - m);
+      if (i + 1 < v.size()) lag += (v[i] - m) * (v[i + 1] - m);
+    }
+    const double rho = lag / s2, plain = std::sqrt(s2 / (n - 1) / n);
+    double error = plain * std::sqrt((1 + std::clamp(rho, 0.0, 0.9)) / (1 - std::clamp(rho, 0.0, 0.9)));
+    for (std::size_t block = 2; v.size() / block >= 12; block *= 2) {
+      std::vector<double> means;
+      for (std::size_t b = 0; b + block <= v.size(); b += block) {
+        double sum = 0;
+        for (std::size_t i = b; i < b + block; ++i) sum += v[i];
+        means.push_back(sum / static_cast<double>(block));
+      }
+      const auto nb = static_cast<double>(means.size());
+      double mb = 0, sb = 0;
+      for (double x : means) mb += x / nb;
+      for (double x : means) sb += (x - mb) * (x - mb);
+      error = std::max(error, std::sqrt(sb / (nb - 1) / nb));
+    }
+    return std::pair{rho, error};
+  };
+  double y = 0;
+  for (int i = 0; i < 1000; ++i) {
+    y = 0.5 * y + 0.3 * std::sqrt(0.75) * noise(rng);
+    s.values.push_back(1e-4 * (1 + y));
+    if (i >= 2 && (i % 97 == 0 || i == 999)) {
+      const auto [rho, error] = direct(s.values);
+      CHECK(s.lag1_autocorrelation() == doctest::Approx(rho).epsilon(1e-9).scale(0));
+      CHECK(s.standard_error() == doctest::Approx(error).epsilon(1e-9).scale(0));
+    }
+  }
+  const double full = s.standard_error();
+  CHECK(s.lag1_autocorrelation() == doctest::Approx(0.5).epsilon(0.2).scale(0));  // the AR(1) it was made with
+  s.values.resize(300);
+  CHECK(s.standard_error() == doctest::Approx(direct(s.values).second).epsilon(1e-9).scale(0));
+  CHECK(s.standard_error() > full);  // fewer values, larger error: the sums did start again
+  s.clear();
+  s.values = {1.0, 1.2, 0.8, 1.1};
+  CHECK(s.standard_error() == doctest::Approx(direct(s.values).second).epsilon(1e-12).scale(0));
+}

@@ -30,59 +30,91 @@ double estimated_density(double lambda0, double r) {
   return std::min(analytic::barometric_density(lambda0, r), 1.0 / (r * r));
 }
 
-/// Standard error of the mean of independent values.
-double sample_error(const std::vector<double>& v) {
-  const auto n = static_cast<double>(v.size());
-  const double m = std::accumulate(v.begin(), v.end(), 0.0) / n;
-  double s2 = 0;
-  for (double x : v) s2 += (x - m) * (x - m);
-  return std::sqrt(s2 / (n - 1) / n);
-}
-
 }  // namespace
 
 double BatchSeries::mean() const {
   return values.empty() ? 0.0 : std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
 }
 
+void BatchSeries::Sums::add(double y) {
+  sum += y;
+  sum_sq += y * y;
+  ++count;
+}
+
+double BatchSeries::Sums::sample_error() const {
+  const double m = sum / count;
+  return std::sqrt(std::max(sum_sq - count * m * m, 0.0) / (count - 1) / count);
+}
+
+void BatchSeries::clear() {
+  values.clear();
+  forget();
+}
+
+void BatchSeries::forget() const {
+  seen_ = 0;
+  shift_ = lag_sum_ = 0;
+  sums_ = {};
+  blocks_.clear();
+}
+
+void BatchSeries::catch_up() const {
+  if (values.size() < seen_) forget();  // shortened behind our back: start again
+  if (seen_ == 0 && !values.empty()) shift_ = values.front();
+  for (; seen_ < values.size(); ++seen_) {
+    const double y = values[seen_] - shift_;
+    if (seen_ > 0) lag_sum_ += y * (values[seen_ - 1] - shift_);
+    sums_.add(y);
+    const std::size_t n = seen_ + 1;
+    for (auto& b : blocks_) {
+      b.partial += y;
+      if (n % b.length == 0) {
+        b.means.add(b.partial / static_cast<double>(b.length));
+        b.partial = 0;
+      }
+    }
+    // A block length's first block is everything so far.
+    if (n == std::size_t{2} << blocks_.size()) {
+      blocks_.push_back({n, 0, {}});
+      blocks_.back().means.add(sums_.sum / static_cast<double>(n));
+    }
+  }
+}
+
 double BatchSeries::standard_error() const {
-  const std::size_t n = values.size();
-  if (n < 2) return INFINITY;
+  if (values.size() < 2) return INFINITY;
+  catch_up();
   // Batches that remember their predecessor (lag-1 autocorrelation rho > 0: the escape count at R1 lags the
   // source by a transit, and slow fluctuations of the atmosphere span batches) carry less information than
   // independent ones; the AR(1) factor sqrt((1 + rho) / (1 - rho)) restores the error of the mean. rho is
   // capped at 0.9 (its estimate from ten batches is itself uncertain by ~0.3).
   const double rho = std::clamp(lag1_autocorrelation(), 0.0, 0.9);
-  double error = sample_error(values) * std::sqrt((1 + rho) / (1 - rho));
+  double error = sums_.sample_error() * std::sqrt((1 + rho) / (1 - rho));
   // Correlations longer than one batch (cell-local steps: blocked errors up to twice the AR(1) one, paper.md
   // "Long sampling") show in the means of longer blocks: the largest blocked error over blocks of 2, 4, 8 ...
   // batches while at least min_blocks of them remain (fewer make the error itself too uncertain).
-  constexpr std::size_t min_blocks = 12;
-  for (std::size_t block = 2; n / block >= min_blocks; block *= 2) {
-    std::vector<double> means;
-    for (std::size_t b = 0; b + block <= n; b += block)
-      means.push_back(std::accumulate(values.begin() + static_cast<std::ptrdiff_t>(b),
-                                      values.begin() + static_cast<std::ptrdiff_t>(b + block), 0.0) /
-                      static_cast<double>(block));
-    error = std::max(error, sample_error(means));
-  }
+  constexpr double min_blocks = 12;
+  for (const auto& b : blocks_)
+    if (b.means.count >= min_blocks) error = std::max(error, b.means.sample_error());
   return error;
 }
 
 std::pair<double, double> BatchSeries::half_difference() const {
   const auto half = static_cast<std::ptrdiff_t>(values.size() / 2);
-  const BatchSeries first{{values.begin(), values.begin() + half}}, second{{values.begin() + half, values.end()}};
+  BatchSeries first, second;
+  first.values.assign(values.begin(), values.begin() + half);
+  second.values.assign(values.begin() + half, values.end());
   return {second.mean() - first.mean(), std::hypot(first.standard_error(), second.standard_error())};
 }
 
 double BatchSeries::lag1_autocorrelation() const {
   if (values.size() < 3) return 0;
-  const double m = mean();
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    den += (values[i] - m) * (values[i] - m);
-    if (i + 1 < values.size()) num += (values[i] - m) * (values[i + 1] - m);
-  }
+  catch_up();
+  // sum (y_i - m)(y_(i+1) - m) over i < n - 1, from the running sums (y_0 = 0 by the shift).
+  const double n = sums_.count, m = sums_.sum / n, last = values.back() - shift_;
+  const double num = lag_sum_ - m * (2 * sums_.sum - last) + (n - 1) * m * m;
+  const double den = sums_.sum_sq - n * m * m;
   return den > 0 ? num / den : 0;
 }
 
@@ -744,9 +776,9 @@ void Simulation::end_transient() {
   n_batch_sq_.assign(cells, 0);
   flux_batch_sum_.assign(cells, 0);
   flux_batch_sq_.assign(cells, 0);
-  phi_batches_.values.clear();
-  energy_batches_.values.clear();
-  direct_batches_.values.clear();
+  phi_batches_.clear();
+  energy_batches_.clear();
+  direct_batches_.clear();
   batch_end_times_.clear();
   // The launch radius from the window that proved the gas steady, once (a restarted sampling keeps it).
   if (config_.escape_probes > 0 && probes_.radius() == 0)

@@ -34,7 +34,7 @@ struct VelocityHistogram {
   double bin_width() const { return (v_max - v_min) / static_cast<double>(counts.size()); }
 };
 
-/// Running mean and standard error of independent batch values.
+/// Running mean and standard error of batch values (appended one by one; clear() starts again).
 struct BatchSeries {
   std::vector<double> values;
   double mean() const;
@@ -42,6 +42,27 @@ struct BatchSeries {
   double lag1_autocorrelation() const;
   /// The second half's mean minus the first half's, and the combined standard error (a drift test).
   std::pair<double, double> half_difference() const;
+  void clear();
+
+  // The error and the autocorrelation are asked after every batch, and a rare-escape run samples 1e5 of them:
+  // running sums, brought up to date from `values` when asked, make each question O(log n), not O(n log n).
+  // The values enter shifted by the first one, so that no sum cancels to round-off.
+  struct Sums {
+    double sum = 0, sum_sq = 0, count = 0;
+    void add(double y);
+    double sample_error() const;  // of the mean of the values added
+  };
+  struct Blocks {
+    std::size_t length;  // values per block
+    double partial = 0;  // sum of the values of the block being filled
+    Sums means;          // of the complete blocks
+  };
+  mutable std::size_t seen_ = 0;
+  mutable double shift_ = 0, lag_sum_ = 0;  // lag_sum_: sum of y_i y_(i+1)
+  mutable Sums sums_;
+  mutable std::vector<Blocks> blocks_;  // lengths 2, 4, 8, ...
+  void catch_up() const;
+  void forget() const;
 };
 
 struct RunSummary {
