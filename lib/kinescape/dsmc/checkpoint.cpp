@@ -7,6 +7,7 @@
 #include "kinescape/error.hpp"
 
 #include <cstring>
+#include <stdexcept>
 #include <istream>
 #include <ostream>
 #include <sstream>
@@ -172,6 +173,8 @@ void moments(IO& io, Moments& m) {
   self.monitor_.serialize(io);
 
 void Simulation::save(std::ostream& out) const {
+  // Saved between steps only: a move run ahead would be lost (next_step_is_plain() is false at every boundary).
+  if (moved_ahead_) throw std::logic_error("checkpoint asked for in the middle of a step");
   Writer w(out);
   out.write(magic, sizeof magic);
   w.text(resume_identity(config_).dump());

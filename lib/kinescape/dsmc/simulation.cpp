@@ -129,6 +129,8 @@ Simulation::Simulation(RunConfig config)
   for (int t = 0; t < config_.threads; ++t) streams_.push_back(make_stream(config_.seed, static_cast<std::uint64_t>(t) + 1));
   clones_.resize(static_cast<std::size_t>(config_.threads));
   clone_keys_.resize(static_cast<std::size_t>(config_.threads));
+  move_tally_.resize(static_cast<std::size_t>(config_.threads));
+  hist_.resize(static_cast<std::size_t>(config_.threads));
   source_stream_ = make_stream(config_.seed, 0);
   probes_ = EscapeProbes(config_.escape_probes, config_.probe_energy_split, config_.collisions, config_.threads,
                          config_.seed);
@@ -325,116 +327,113 @@ void Simulation::inject() {
   }
 }
 
-void Simulation::move() {
-  const int T = config_.threads;
+void Simulation::move_molecules(int t) {
   const std::size_t n = parts_.size();
-  std::vector<double> esc(T, 0), esc_energy(T, 0), abs(T, 0);
   const double r1 = mesh_.r1();
   const auto S = static_cast<std::uint32_t>(config_.subcells);
   const double launch_radius = probing() ? probes_.radius() : INFINITY;  // no launches when not probing
   const bool zoned = cell_zone_.back() > 0;
-  partition_threads();
-  team_->run([&](int t) {
-    const auto [begin, end] = thread_range(t, n);
-    double my_esc = 0, my_esc_energy = 0, my_abs = 0;  // per thread, written back once (no false sharing)
-    auto& launches = probes_.launches(t);
-    auto& clones = clones_[static_cast<std::size_t>(t)];
-    auto& clone_keys = clone_keys_[static_cast<std::size_t>(t)];
-    clones.resize(0);
-    clone_keys.clear();
-    // With weight zones: the cell molecule i starts the step in, which sets its weight (followed along the
-    // cell-ordered molecules).
-    std::uint32_t from = zoned && begin < end ? cell_of_index(begin) : 0;
-    double z = 1;  // its zone factor
-    // Molecule i left the domain (escaped at R1 or absorbed at R0) at (r, vr, vt).
-    const auto leaves = [&](std::size_t i, Fate fate, double r, double vr, double vt) {
-      if (fate == Fate::escaped) {
-        my_esc += z;
-        my_esc_energy += z * (vr * vr + vt * vt - 2 * mover_.gm / r);
-        if (parts_.r[i] < launch_radius && r >= launch_radius)  // crossed r_b and R1 in one step
-          launches.push_back({r, vr, vt, 0});
-      } else {
-        my_abs += z;
+  const auto [begin, end] = thread_range(t, n);
+  double my_esc = 0, my_esc_energy = 0, my_abs = 0;  // per thread, written back once (no false sharing)
+  auto& launches = probes_.launches(t);
+  auto& clones = clones_[static_cast<std::size_t>(t)];
+  auto& clone_keys = clone_keys_[static_cast<std::size_t>(t)];
+  clones.resize(0);
+  clone_keys.clear();
+  // With weight zones: the cell molecule i starts the step in, which sets its weight (followed along the
+  // cell-ordered molecules).
+  std::uint32_t from = zoned && begin < end ? cell_of_index(begin) : 0;
+  double z = 1;  // its zone factor
+  // Molecule i left the domain (escaped at R1 or absorbed at R0) at (r, vr, vt).
+  const auto leaves = [&](std::size_t i, Fate fate, double r, double vr, double vt) {
+    if (fate == Fate::escaped) {
+      my_esc += z;
+      my_esc_energy += z * (vr * vr + vt * vt - 2 * mover_.gm / r);
+      if (parts_.r[i] < launch_radius && r >= launch_radius)  // crossed r_b and R1 in one step
+        launches.push_back({r, vr, vt, 0});
+    } else {
+      my_abs += z;
+    }
+    key_[i] = dead;
+  };
+  for (std::size_t level = 0; level + 1 < level_begin_cell_.size(); ++level) {
+    // The molecules are sorted by cell (the last sort), so a level is one index range.
+    const std::size_t level_lo = std::max<std::size_t>(begin, offsets_[level_begin_cell_[level] * S]);
+    const std::size_t level_hi = std::min<std::size_t>(end, offsets_[level_begin_cell_[level + 1] * S]);
+    const double dt = dt_ * static_cast<double>(1u << level);
+    // The orbits of a block first, then the boundaries, cells and keys of its molecules: see advance_many().
+    constexpr std::size_t block = 256;
+    double r_new[block], vr_new[block], scale_new[block];
+    for (std::size_t i = level_lo; i < level_hi; ++i) {
+      const std::size_t k = (i - level_lo) % block;
+      if (k == 0)
+        mover_.advance_many(std::min(block, level_hi - i), dt, &parts_.r[i], &parts_.vr[i], &parts_.vt1[i],
+                            &parts_.vt2[i], r_new, vr_new, scale_new);
+      if (zoned) {
+        while (offsets_[(from + 1) * S] <= i) ++from;
+        z = zone_factor_[from];
       }
-      key_[i] = dead;
-    };
-    for (std::size_t level = 0; level + 1 < level_begin_cell_.size(); ++level) {
-      // The molecules are sorted by cell (the last sort), so a level is one index range.
-      const std::size_t level_lo = std::max<std::size_t>(begin, offsets_[level_begin_cell_[level] * S]);
-      const std::size_t level_hi = std::min<std::size_t>(end, offsets_[level_begin_cell_[level + 1] * S]);
-      const double dt = dt_ * static_cast<double>(1u << level);
-      // The orbits of a block first, then the boundaries, cells and keys of its molecules: see advance_many().
-      constexpr std::size_t block = 256;
-      double r_new[block], vr_new[block], scale_new[block];
-      for (std::size_t i = level_lo; i < level_hi; ++i) {
-        const std::size_t k = (i - level_lo) % block;
-        if (k == 0)
-          mover_.advance_many(std::min(block, level_hi - i), dt, &parts_.r[i], &parts_.vr[i], &parts_.vt1[i],
-                              &parts_.vt2[i], r_new, vr_new, scale_new);
-        if (zoned) {
-          while (offsets_[(from + 1) * S] <= i) ++from;
-          z = zone_factor_[from];
+      double r = r_new[k], vr = vr_new[k], scale = scale_new[k];
+      const auto vt2 = [&] { return parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i]; };
+      if (!(r >= 1 && r < r1)) {  // left the domain through a boundary (the rare case)
+        double vt = std::sqrt(vt2()) * scale;
+        const double vt_moved = vt;
+        const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
+        if (fate != Fate::stays) {
+          leaves(i, fate, r, vr, vt);
+          continue;
         }
-        double r = r_new[k], vr = vr_new[k], scale = scale_new[k];
-        const auto vt2 = [&] { return parts_.vt1[i] * parts_.vt1[i] + parts_.vt2[i] * parts_.vt2[i]; };
-        if (!(r >= 1 && r < r1)) {  // left the domain through a boundary (the rare case)
-          double vt = std::sqrt(vt2()) * scale;
-          const double vt_moved = vt;
-          const Fate fate = apply_boundaries(r, vr, vt, r1, mover_.gm);
-          if (fate != Fate::stays) {
-            leaves(i, fate, r, vr, vt);
-            continue;
-          }
-          if (vt_moved > 0) scale *= vt / vt_moved;  // reflected at R1: v_t follows the mirrored radius
+        if (vt_moved > 0) scale *= vt / vt_moved;  // reflected at R1: v_t follows the mirrored radius
+      }
+      std::uint32_t cell = mesh_.locate(r);
+      if (cell_level_[cell] != level) {  // only with cell-local steps, and only at a level boundary
+        r = parts_.r[i];
+        vr = parts_.vr[i];
+        const double vt_start = std::sqrt(vt2());
+        double vt = vt_start;
+        const Fate fate = cross_level(r, vr, vt, static_cast<int>(level), cell_level_[cell], streams_[t]);
+        if (fate != Fate::stays) {
+          leaves(i, fate, r, vr, vt);
+          continue;
         }
-        std::uint32_t cell = mesh_.locate(r);
-        if (cell_level_[cell] != level) {  // only with cell-local steps, and only at a level boundary
-          r = parts_.r[i];
-          vr = parts_.vr[i];
-          const double vt_start = std::sqrt(vt2());
-          double vt = vt_start;
-          const Fate fate = cross_level(r, vr, vt, static_cast<int>(level), cell_level_[cell], streams_[t]);
-          if (fate != Fate::stays) {
-            leaves(i, fate, r, vr, vt);
-            continue;
+        scale = vt_start > 0 ? vt / vt_start : 1.0;
+        cell = mesh_.locate(r);
+      }
+      if (r >= launch_radius && parts_.r[i] < launch_radius)
+        launches.push_back({r, vr, parts_.vt1[i] * scale, parts_.vt2[i] * scale});
+      parts_.r[i] = r;
+      parts_.vr[i] = vr;
+      parts_.vt1[i] *= scale;
+      parts_.vt2[i] *= scale;
+      key_[i] = sort_key(cell, r);
+      if (zoned && cell_zone_[cell] != cell_zone_[from]) {
+        // Into a lighter zone: 2^dk - 1 copies join it; into a heavier one: kept with probability 2^dk.
+        const int dk = cell_zone_[cell] - cell_zone_[from];
+        if (dk > 0) {
+          for (int copy = 1; copy < (1 << dk); ++copy) {
+            clones.push_back(r, vr, parts_.vt1[i], parts_.vt2[i]);
+            clone_keys.push_back(key_[i]);
           }
-          scale = vt_start > 0 ? vt / vt_start : 1.0;
-          cell = mesh_.locate(r);
-        }
-        if (r >= launch_radius && parts_.r[i] < launch_radius)
-          launches.push_back({r, vr, parts_.vt1[i] * scale, parts_.vt2[i] * scale});
-        parts_.r[i] = r;
-        parts_.vr[i] = vr;
-        parts_.vt1[i] *= scale;
-        parts_.vt2[i] *= scale;
-        key_[i] = sort_key(cell, r);
-        if (zoned && cell_zone_[cell] != cell_zone_[from]) {
-          // Into a lighter zone: 2^dk - 1 copies join it; into a heavier one: kept with probability 2^dk.
-          const int dk = cell_zone_[cell] - cell_zone_[from];
-          if (dk > 0) {
-            for (int copy = 1; copy < (1 << dk); ++copy) {
-              clones.push_back(r, vr, parts_.vt1[i], parts_.vt2[i]);
-              clone_keys.push_back(key_[i]);
-            }
-          } else if (uniform_open(streams_[t]) >= std::ldexp(1.0, dk)) {
-            key_[i] = dead;
-          }
+        } else if (uniform_open(streams_[t]) >= std::ldexp(1.0, dk)) {
+          key_[i] = dead;
         }
       }
     }
-    esc[t] = my_esc;
-    esc_energy[t] = my_esc_energy;
-    abs[t] = my_abs;
-  });
-  for (int t = 0; t < T; ++t) {
-    escaped_ += esc[t];
-    window_escaped_ += esc[t];
-    escaped_energy_ += esc_energy[t];
-    window_energy_ += esc_energy[t];
-    absorbed_ += abs[t];
   }
-  particle_steps_ += static_cast<double>(n);
-  if (!zoned) return;
+  move_tally_[static_cast<std::size_t>(t)] = {my_esc, my_esc_energy, my_abs, n};
+  count_keys(t, begin, end);  // the sort's count, while the keys are in this core's cache
+}
+
+void Simulation::finish_move() {
+  for (const MoveTally& m : move_tally_) {
+    escaped_ += m.escaped;
+    window_escaped_ += m.escaped;
+    escaped_energy_ += m.energy;
+    window_energy_ += m.energy;
+    absorbed_ += m.absorbed;
+  }
+  particle_steps_ += static_cast<double>(move_tally_.front().molecules);
+  if (cell_zone_.back() == 0) return;
   for (std::size_t t = 0; t < clones_.size(); ++t) {  // the copies in thread order: deterministic for a thread count
     parts_.append(clones_[t]);
     key_.insert(key_.end(), clone_keys_[t].begin(), clone_keys_[t].end());
@@ -531,17 +530,25 @@ void Simulation::sort() {
   // Stable counting sort by (cell, sub-cell) key, computed where molecules moved; dead molecules
   // (key `dead`) drop out. Sub-cells keep collision partners close and the order within a cell
   // nearly radial.
+  partition_threads();
+  team_->run([&](int t) {
+    const auto [begin, end] = thread_range(t, parts_.size());
+    count_keys(t, begin, end);
+  });
+  order_by_keys();
+}
+
+void Simulation::count_keys(int t, std::size_t begin, std::size_t end) {
+  const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
+  auto& h = hist_[static_cast<std::size_t>(t)];
+  h.assign(keys + 1, 0);
+  for (std::size_t i = begin; i < end; ++i) ++h[std::min(key_[i], keys)];
+}
+
+void Simulation::order_by_keys() {
   const int T = config_.threads;
   const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
   const std::size_t n = parts_.size();
-  hist_.resize(T);
-  partition_threads();
-  team_->run([&](int t) {
-    const auto [begin, end] = thread_range(t, n);
-    auto& h = hist_[t];
-    h.assign(keys + 1, 0);
-    for (std::size_t i = begin; i < end; ++i) ++h[std::min(key_[i], keys)];
-  });
   // Exclusive prefix over (key, thread) so each thread scatters into its own slots: deterministic.
   std::uint32_t running = 0;
   offsets_.assign(keys + 1, 0);
@@ -555,8 +562,11 @@ void Simulation::sort() {
   }
   const std::size_t live = offsets_[keys];
   scratch_.resize(live);
+  // Each thread scatters the molecules it counted (its range of the order before this sort, in its cache: equal
+  // shares of the molecules scattered by either thread were measured 3% slower in all, with the move's split
+  // balanced by collision work).
   team_->run([&](int t) {
-    const auto [begin, end] = thread_range(t, n);  // as in the count: thread_begin_ is still the old order's
+    const auto [begin, end] = thread_range(t, n);
     auto& h = hist_[t];
     for (std::size_t i = begin; i < end; ++i) {
       const std::uint32_t k = key_[i];
@@ -572,13 +582,16 @@ void Simulation::sort() {
   key_.resize(live);
 }
 
-void Simulation::partition_threads() {
-  // One contiguous range of cells per thread, of about equal molecules, the same in every phase: a thread moves,
-  // sorts and collides the molecules it worked in the phase before, still in its core's cache. (Measured at
-  // lambda0 = 0, Kn0 = 1e-3: a collide split of its own, balanced by collision work, made the next move 20-40%
-  // slower, and 16 interleaved blocks per thread, which balanced every phase, made the move 30% slower; the
-  // first thread, holding the dense cells, has about twice the collide work of the second.) Without a sorted
-  // order for the current mesh (before the first sort, after a new mesh) the ranges are equal in indices.
+bool Simulation::partition_threads() {
+  // One contiguous range of cells per thread, the same in every phase: a thread moves, sorts and collides the
+  // molecules it worked in the phase before, still in its core's cache. (Measured at lambda0 = 0, Kn0 = 1e-3: a
+  // collide split of its own, balanced by collision work, made the next move 20-40% slower, and 16 interleaved
+  // blocks per thread, which balanced every phase, made the move 30% slower.) The ranges are of about equal work:
+  // a molecule's move, count and scatter, and collision_cost per NTC candidate pair the cell would draw at the
+  // initial majorant (not the running one, which the collisions raise: the split must be the same for a step's
+  // collisions and the next move, which may run in one phase). The dense cells near R0 hold most candidates.
+  // Without a sorted order for the current mesh (before the first sort, after a new mesh) the ranges are equal
+  // in indices.
   const auto T = static_cast<std::size_t>(config_.threads);
   const auto S = static_cast<std::uint32_t>(config_.subcells);
   const std::uint32_t cells = mesh_.cells();
@@ -588,17 +601,30 @@ void Simulation::partition_threads() {
   thread_begin_.assign(T + 1, total);
   thread_cell_[0] = 0;
   thread_begin_[0] = 0;
+  if (!sorted || T == 1) {
+    for (std::size_t t = 1; t < T; ++t) thread_begin_[t] = total * t / T;
+    return sorted;
+  }
+  // Measured on 2 threads (wall ns per particle-step, this value against 0, i.e. equal molecules): 8.0 against
+  // 8.45 at lambda0 = 0, Kn0 = 1e-3, R1 = 5; 25.4 against 28.8 at lambda0 = 10, Kn0 = 0.01; 18.2 against 18.5 at
+  // lambda0 = 6, Kn0 = 1e-3 with cell-local steps. Of 1 to 8, 3 is the best or within 5% of it in all three.
+  constexpr double collision_cost = 3;
+  const double majorant = config_.collisions ? collide_.sigma_g(4.0) : 0.0;
+  cost_.resize(cells + 1);
+  cost_[0] = 0;
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    const double count = offsets_[(c + 1) * S] - offsets_[c * S];
+    const double candidates = 0.5 * count * count * cell_dt(c) * cell_weight_[c] * majorant / mesh_.volume(c);
+    cost_[c + 1] = cost_[c] + count + collision_cost * candidates;
+  }
   std::uint32_t c = 0;
   for (std::size_t t = 1; t < T; ++t) {
-    const std::size_t target = total * t / T;
-    if (!sorted) {
-      thread_begin_[t] = target;
-      continue;
-    }
-    while (c < cells && offsets_[c * S] < target) ++c;
+    const double target = cost_[cells] * static_cast<double>(t) / static_cast<double>(T);
+    while (c < cells && cost_[c] < target) ++c;
     thread_cell_[t] = c;
     thread_begin_[t] = offsets_[c * S];
   }
+  return sorted;
 }
 
 std::pair<std::size_t, std::size_t> Simulation::thread_range(int t, std::size_t n) const {
@@ -611,6 +637,10 @@ void Simulation::collide_and_sample() {
   const auto S = static_cast<std::uint32_t>(config_.subcells);
   const auto cell_begin = [&](std::uint32_t c) { return offsets_[c * S]; };
   partition_threads();
+  // The next step's move, by each thread right after its collisions (its molecules, in its cache, and its stream
+  // next in the same order), when nothing happens between the two steps: one hand-off between threads less, and
+  // a thread with few collisions starts moving instead of waiting for the other's dense cells. Same bytes.
+  const bool move_ahead = next_step_is_plain();
   std::vector<double> coll(T, 0);
   team_->run([&](int t) {
     Engine& rng = streams_[t];
@@ -634,13 +664,10 @@ void Simulation::collide_and_sample() {
       }
       window_.add_cell(c, parts_, begin, end);
     }
-    coll[t] = my_coll;
-  });
-  for (int t = 0; t < T; ++t) collisions_ += coll[t];
-  window_.steps += 1;
-  if (phase_ == Phase::sampling) {
-    for (std::size_t h = 0; h < histograms_.size(); ++h) {
+    // Each histogram is one cell's, so one thread's: filled before that thread moves on.
+    for (std::size_t h = 0; h < histograms_.size() && phase_ == Phase::sampling; ++h) {
       const std::uint32_t c = histogram_cells_[h];
+      if (c < thread_cell_[t] || c >= thread_cell_[t + 1]) continue;
       auto& hist = histograms_[h];
       const double inv = 1 / hist.bin_width();
       for (std::uint32_t i = cell_begin(c); i < offsets_[(c + 1) * S]; ++i) {
@@ -648,13 +675,42 @@ void Simulation::collide_and_sample() {
         if (b >= 0 && b < static_cast<double>(hist.counts.size())) hist.counts[static_cast<std::size_t>(b)] += 1;
       }
     }
-  }
+    coll[t] = my_coll;
+    if (move_ahead) move_molecules(t);
+  });
+  for (int t = 0; t < T; ++t) collisions_ += coll[t];
+  window_.steps += 1;
+  moved_ahead_ = move_ahead;
+}
+
+bool Simulation::next_step_is_plain() const {
+  // After this step, advance_transient() / advance_sampling() end a window only once window_time_ (then
+  // window_time_ + dt_, the same sum) reaches its length; probes are traced between the collisions and the move.
+  const double length = phase_ == Phase::transient ? config_.batch_time / static_cast<double>(subwindows_per_window)
+                                                   : config_.batch_time;
+  return phase_ != Phase::done && !probing() && window_time_ + dt_ < length;
 }
 
 void Simulation::step() {
-  move();
+  // The move counts the keys of its threads' ranges for the sort, whose ranges are the same (a function of the
+  // sorted order) but when the order is not yet sorted for this mesh: they then follow the molecule count, which
+  // the injection changes, and the sort counts again.
+  bool counted = true;  // a move run ahead followed the sort of the step before
+  if (!moved_ahead_) {
+    counted = partition_threads();
+    team_->run([&](int t) { move_molecules(t); });
+  }
+  const std::size_t moved = move_tally_.front().molecules;
+  finish_move();
   inject();
-  sort();
+  if (counted) {
+    const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
+    auto& last = hist_.back();  // the last thread's range runs to the end: the copies and the injected molecules
+    for (std::size_t i = moved; i < parts_.size(); ++i) ++last[std::min(key_[i], keys)];
+    order_by_keys();
+  } else {
+    sort();
+  }
   collide_and_sample();
   if (probing()) trace_probes();
   time_ += dt_;

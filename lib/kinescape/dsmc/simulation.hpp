@@ -44,6 +44,7 @@ struct BatchSeries {
   std::pair<double, double> half_difference() const;
   void clear();
 
+ private:
   // The error and the autocorrelation are asked after every batch, and a rare-escape run samples 1e5 of them:
   // running sums, brought up to date from `values` when asked, make each question O(log n), not O(n log n).
   // The values enter shifted by the first one, so that no sum cancels to round-off.
@@ -163,15 +164,26 @@ class Simulation {
   std::vector<double> group_contents() const;
   double cell_dt(std::uint32_t c) const { return dt_ * static_cast<double>(1u << cell_level_[c]); }
   void inject();
-  void move();
+  /// Thread t's share of the move (thread_range(t) after partition_threads()); finish_move() then adds the
+  /// threads' tallies and the weight zones' copies, in thread order.
+  void move_molecules(int t);
+  void finish_move();
+  /// The next step follows this one with nothing in between (no window boundary, no probes): its move may
+  /// then run inside this step's collision phase.
+  bool next_step_is_plain() const;
   /// A molecule whose step of `level` from (r, vr, vt) ends in a cell of level `to`: its flight redone so
   /// that it reaches the new level at a sampling phase uniform over that level's step. Arriving after a
   /// shorter step over-weights a molecule's first sample in a longer-step level and under-weights it the other
   /// way (measured: cells beside level boundaries 2% low in free molecular flow).
   Fate cross_level(double& r, double& vr, double& vt, int level, int to, Engine& rng) const;
-  void sort();
-  /// The work split of the parallel phases (move, sort, collide) from the sorted order (offsets_).
-  void partition_threads();
+  void sort();  // count_keys() over the threads' ranges, then order_by_keys()
+  /// Thread t's key counts of the molecules [begin, end) into hist_[t].
+  void count_keys(int t, std::size_t begin, std::size_t end);
+  /// The counting sort's scatter, from the counts in hist_ (one per thread, over thread_range()).
+  void order_by_keys();
+  /// The work split of the parallel phases (move, sort, collide) from the sorted order (offsets_); false when
+  /// there was none for the current mesh (the split then follows the molecule count).
+  bool partition_threads();
   /// The molecules thread t works in a phase over n: its cells' of the sorted order, and for the last thread
   /// also those appended since the sort.
   std::pair<std::size_t, std::size_t> thread_range(int t, std::size_t n) const;
@@ -203,10 +215,11 @@ class Simulation {
   std::vector<std::uint32_t> offsets_;  // per sub-cell key: start index after sort
   std::vector<std::uint32_t> key_;      // per molecule: cell * subcells + sub-cell, or dead
   std::vector<double> sub_scale_;       // per cell: subcells / width
-  std::vector<std::vector<std::uint32_t>> hist_;  // per chunk: key counts (sort scratch)
+  std::vector<std::vector<std::uint32_t>> hist_;  // per thread: key counts (sort scratch)
   std::vector<NtcState> ntc_;
   std::vector<std::uint32_t> thread_cell_;  // per thread: first cell it works, and cells
   std::vector<std::size_t> thread_begin_;   // per thread: its first molecule, and the end of the sorted ones
+  std::vector<double> cost_;                // partition_threads(): the work of cells [0, c)
   std::unique_ptr<ThreadTeam> team_;    // config_.threads threads for the parallel phases of a step
   std::vector<Engine> streams_;         // one per thread
   Engine source_stream_;
@@ -220,6 +233,12 @@ class Simulation {
   std::vector<std::uint8_t> cell_zone_;
   std::vector<double> zone_factor_;
   std::vector<Particles> clones_;
+  struct MoveTally {
+    double escaped = 0, energy = 0, absorbed = 0;  // simulated molecules (zone-weighted), energy at infinity
+    std::size_t molecules = 0;                     // molecules moved (the team's, all threads alike)
+  };
+  std::vector<MoveTally> move_tally_;  // per thread, from move_molecules()
+  bool moved_ahead_ = false;           // this step's move was run in the previous step's collision phase
   std::vector<std::vector<std::uint32_t>> clone_keys_;
   std::vector<std::uint32_t> level_begin_cell_;
   Phase phase_ = Phase::transient;
