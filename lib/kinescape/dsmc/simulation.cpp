@@ -683,12 +683,14 @@ void Simulation::collide_and_sample() {
   moved_ahead_ = move_ahead;
 }
 
+double Simulation::window_length() const {
+  return phase_ == Phase::transient ? config_.batch_time / static_cast<double>(subwindows_per_window) : config_.batch_time;
+}
+
 bool Simulation::next_step_is_plain() const {
   // After this step, advance_transient() / advance_sampling() end a window only once window_time_ (then
   // window_time_ + dt_, the same sum) reaches its length; probes are traced between the collisions and the move.
-  const double length = phase_ == Phase::transient ? config_.batch_time / static_cast<double>(subwindows_per_window)
-                                                   : config_.batch_time;
-  return phase_ != Phase::done && !probing() && window_time_ + dt_ < length;
+  return phase_ != Phase::done && !probing() && window_time_ + dt_ < window_length();
 }
 
 void Simulation::step() {
@@ -876,8 +878,7 @@ void Simulation::split_warmup() {
 
 bool Simulation::advance_transient() {
   step();
-  const double sub_time = config_.batch_time / static_cast<double>(subwindows_per_window);
-  if (window_time_ < sub_time) return false;
+  if (window_time_ < window_length()) return false;
   const Profile sub = make_profile(mesh_, window_, cell_weight_);
   // The monitor counts escapes at the weight of the exit cell (all of them, but for one crossing several zones
   // in a step), for their Poisson error.
@@ -918,7 +919,7 @@ bool Simulation::advance_transient() {
 
 bool Simulation::advance_sampling() {
   step();
-  if (window_time_ < config_.batch_time) return false;
+  if (window_time_ < window_length()) return false;
   finish_batch();
   const auto nb = static_cast<int>(phi_batches_.values.size());
   const double phi = phi_batches_.mean(), err = phi_batches_.standard_error();

@@ -171,6 +171,7 @@ class Simulation {
   /// The next step follows this one with nothing in between (no window boundary, no probes): its move may
   /// then run inside this step's collision phase.
   bool next_step_is_plain() const;
+  double window_length() const;  // R0/C0 of the current window: a sub-window in the transient, a batch after
   /// A molecule whose step of `level` from (r, vr, vt) ends in a cell of level `to`: its flight redone so
   /// that it reaches the new level at a sampling phase uniform over that level's step. Arriving after a
   /// shorter step over-weights a molecule's first sample in a longer-step level and under-weights it the other
