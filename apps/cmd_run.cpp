@@ -238,6 +238,18 @@ int run_run(int argc, char** argv) {
                "%.3g particle-steps (%.1f ns each)\n",
                s.cells, s.weight, s.steady_reason.c_str(), s.phi, s.phi_err, s.batches, s.batch_autocorrelation,
                s.wall_seconds, s.particle_steps, 1e9 * s.wall_seconds / std::max(1.0, s.particle_steps));
+  if (sim.team().timed()) {
+    double phases = 0;
+    for (const auto& [name, times] : sim.team().phase_times()) {
+      std::fprintf(stderr, "kinescape run: phase %-28s %9llu runs, wall %8.3f s, busy per thread", name.c_str(),
+                   static_cast<unsigned long long>(times.runs), times.wall);
+      for (double b : times.busy) std::fprintf(stderr, " %.3f", b);
+      std::fprintf(stderr, " s\n");
+      phases += times.wall;
+    }
+    std::fprintf(stderr, "kinescape run: steps %.3f s, of which outside the phases (one thread) %.3f s\n",
+                 sim.step_seconds(), sim.step_seconds() - phases);
+  }
   fs::remove(checkpoint);
   if (vm.count("json"))
     std::cout << io::run_record(sim, s).dump(2) << '\n';

@@ -84,7 +84,7 @@ ProbeTally EscapeProbes::trace(const GasSnapshot& gas, const CollideVss& model, 
   }
   const std::size_t T = launches_.size();
   std::vector<ProbeTally> part(T);
-  team.run([&](int t) {
+  team.run("probes", [&](int t) {
     const auto k = static_cast<std::size_t>(t);
     for (std::size_t i = k; i < crossings_.size(); i += T) {
       const double before = part[k].score, splits_before = part[k].splits;

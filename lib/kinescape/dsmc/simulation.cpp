@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numeric>
 #include <string>
 #include <tuple>
@@ -125,7 +126,9 @@ Simulation::Simulation(RunConfig config)
       }()),
       collide_(1 / (std::sqrt(2.0) * config_.kn0), config_.omega, config_.alpha) {
   mover_.gm = config_.lambda0 / 2;
-  team_ = std::make_unique<ThreadTeam>(config_.threads);
+  // A diagnostic that changes no result: phase times for the engine's parallel efficiency (ThreadTeam).
+  const char* timing = std::getenv("KINESCAPE_PHASE_TIMES");
+  team_ = std::make_unique<ThreadTeam>(config_.threads, timing != nullptr && std::string(timing) == "1");
   for (int t = 0; t < config_.threads; ++t) streams_.push_back(make_stream(config_.seed, static_cast<std::uint64_t>(t) + 1));
   clones_.resize(static_cast<std::size_t>(config_.threads));
   clone_keys_.resize(static_cast<std::size_t>(config_.threads));
@@ -531,7 +534,7 @@ void Simulation::sort() {
   // (key `dead`) drop out. Sub-cells keep collision partners close and the order within a cell
   // nearly radial.
   partition_threads();
-  team_->run([&](int t) {
+  team_->run("sort count", [&](int t) {
     const auto [begin, end] = thread_range(t, parts_.size());
     count_keys(t, begin, end);
   });
@@ -564,8 +567,9 @@ void Simulation::order_by_keys() {
   scratch_.resize(live);
   // Each thread scatters the molecules it counted (its range of the order before this sort, in its cache: equal
   // shares of the molecules scattered by either thread were measured 3% slower in all, with the move's split
-  // balanced by collision work).
-  team_->run([&](int t) {
+  // balanced by collision work; session 26, equal shares counted in pieces by the move: the scatter 3.1 -> 2.85 s,
+  // the collisions after it +0.17 s, of 16 s at lambda0 = 0, Kn0 = 1e-3).
+  team_->run("scatter", [&](int t) {
     const auto [begin, end] = thread_range(t, n);
     auto& h = hist_[t];
     for (std::size_t i = begin; i < end; ++i) {
@@ -587,9 +591,10 @@ bool Simulation::partition_threads() {
   // molecules it worked in the phase before, still in its core's cache. (Measured at lambda0 = 0, Kn0 = 1e-3: a
   // collide split of its own, balanced by collision work, made the next move 20-40% slower, and 16 interleaved
   // blocks per thread, which balanced every phase, made the move 30% slower.) The ranges are of about equal work:
-  // a molecule's move, count and scatter, and collision_cost per NTC candidate pair the cell would draw at the
-  // initial majorant (not the running one, which the collisions raise: the split must be the same for a step's
-  // collisions and the next move, which may run in one phase). The dense cells near R0 hold most candidates.
+  // a molecule's move, count and scatter, and collision_cost per NTC candidate pair the cell draws at its running
+  // majorant (read here, between phases, though the collisions raise it: the split must be the same for a step's
+  // collisions and the next move, which may run in one phase). The dense cells near R0 hold most candidates, and
+  // there the majorant rises most above its initial value.
   // Without a sorted order for the current mesh (before the first sort, after a new mesh) the ranges are equal
   // in indices.
   const auto T = static_cast<std::size_t>(config_.threads);
@@ -605,15 +610,16 @@ bool Simulation::partition_threads() {
     for (std::size_t t = 1; t < T; ++t) thread_begin_[t] = total * t / T;
     return sorted;
   }
-  // Measured on 2 threads (wall ns per particle-step, this value against 0, i.e. equal molecules): 8.0 against
-  // 8.45 at lambda0 = 0, Kn0 = 1e-3, R1 = 5; 25.4 against 28.8 at lambda0 = 10, Kn0 = 0.01; 18.2 against 18.5 at
-  // lambda0 = 6, Kn0 = 1e-3 with cell-local steps. Of 1 to 8, 3 is the best or within 5% of it in all three.
-  constexpr double collision_cost = 3;
-  const double majorant = config_.collisions ? collide_.sigma_g(4.0) : 0.0;
+  // Measured on 2 threads (wall ns per particle-step; KINESCAPE_PHASE_TIMES=1 for each thread's busy time): at the
+  // initial majorant with 3 (session 25), 25.1-25.4 at lambda0 = 10, Kn0 = 0.01 (R1 = 12, the thread with the
+  // dense cells busy 12.0 s against 8.3 s) and 8.2-8.3 at lambda0 = 0, Kn0 = 1e-3, R1 = 5; at the running
+  // majorant with 4, 22.5 (5.8 against 5.4 s) and 8.3; with 3 or 6, 23.1-24.2 and 8.2-8.4.
+  constexpr double collision_cost = 4;
   cost_.resize(cells + 1);
   cost_[0] = 0;
   for (std::uint32_t c = 0; c < cells; ++c) {
     const double count = offsets_[(c + 1) * S] - offsets_[c * S];
+    const double majorant = config_.collisions ? ntc_[c].sigma_g_max : 0.0;
     const double candidates = 0.5 * count * count * cell_dt(c) * cell_weight_[c] * majorant / mesh_.volume(c);
     cost_[c + 1] = cost_[c] + count + collision_cost * candidates;
   }
@@ -642,7 +648,7 @@ void Simulation::collide_and_sample() {
   // a thread with few collisions starts moving instead of waiting for the other's dense cells. Same bytes.
   const bool move_ahead = next_step_is_plain();
   std::vector<double> coll(T, 0);
-  team_->run([&](int t) {
+  team_->run("collide (and the next move)", [&](int t) {
     Engine& rng = streams_[t];
     double my_coll = 0;
     for (std::uint32_t c = thread_cell_[t]; c < thread_cell_[t + 1]; ++c) {
@@ -694,13 +700,14 @@ bool Simulation::next_step_is_plain() const {
 }
 
 void Simulation::step() {
+  const double start = team_->timed() ? ThreadTeam::now() : 0;
   // The move counts the keys of its threads' ranges for the sort, whose ranges are the same (a function of the
   // sorted order) but when the order is not yet sorted for this mesh: they then follow the molecule count, which
   // the injection changes, and the sort counts again.
   bool counted = true;  // a move run ahead followed the sort of the step before
   if (!moved_ahead_) {
     counted = partition_threads();
-    team_->run([&](int t) { move_molecules(t); });
+    team_->run("move", [&](int t) { move_molecules(t); });
   }
   const std::size_t moved = move_tally_.front().molecules;
   finish_move();
@@ -717,6 +724,7 @@ void Simulation::step() {
   if (probing()) trace_probes();
   time_ += dt_;
   window_time_ += dt_;
+  if (team_->timed()) step_seconds_ += ThreadTeam::now() - start;
 }
 
 void Simulation::trace_probes() {

@@ -139,6 +139,10 @@ class Simulation {
   /// The sampling batches in order: end time (R0/C0), Phi/Phi00 and energy escape rate of each.
   const std::vector<double>& batch_end_times() const { return batch_end_times_; }
   const BatchSeries& phi_batches() const { return phi_batches_; }
+  /// With KINESCAPE_PHASE_TIMES=1 in the environment: the parallel phases' times, and the steps' wall seconds
+  /// (the part outside the phases runs on one thread). Since this process started, not across a resume.
+  const ThreadTeam& team() const { return *team_; }
+  double step_seconds() const { return step_seconds_; }
   const BatchSeries& energy_batches() const { return energy_batches_; }
   /// With escape probes: each batch's Phi/Phi00 from the count of real escapes (phi_batches() holds the probes').
   const BatchSeries& direct_batches() const { return direct_batches_; }
@@ -222,6 +226,7 @@ class Simulation {
   std::vector<std::size_t> thread_begin_;   // per thread: its first molecule, and the end of the sorted ones
   std::vector<double> cost_;                // partition_threads(): the work of cells [0, c)
   std::unique_ptr<ThreadTeam> team_;    // config_.threads threads for the parallel phases of a step
+  double step_seconds_ = 0;             // in step(), when the team is timed
   std::vector<Engine> streams_;         // one per thread
   Engine source_stream_;
   double weight_ = 0, dt_ = 0, dt_collision_time_ = 0, time_ = 0, inject_carry_ = 0;

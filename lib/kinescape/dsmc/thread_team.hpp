@@ -1,6 +1,8 @@
 #pragma once
-// A fixed team of threads for the DSMC step's parallel phases (move, sort, collide): run(task) calls
-// task(t) for t = 0 .. size()-1, t = 0 on the caller, and returns when all are done.
+// A fixed team of threads for the DSMC step's parallel phases (move, sort, collide): run(phase, task) calls
+// task(t) for t = 0 .. size()-1, t = 0 on the caller, and returns when all are done. A timed team also adds up,
+// per phase name, the phase's wall time and each thread's time in its task (what `KINESCAPE_PHASE_TIMES=1
+// kinescape run ...` prints): a phase's wall time beyond its busiest thread's is hand-off and per-run imbalance.
 //
 // Why not OpenMP: a step has four short phases (tens of microseconds at a few thousand molecules), and
 // libgomp's waiting threads either spin without bound (stalling everything else on a shared 2-core
@@ -9,35 +11,63 @@
 // Here a waiting thread spins for a bounded ~50 us, then sleeps on the atomic (a futex): fast hand-offs
 // between back-to-back phases, and no more than that wasted per wait when the cores are shared.
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <map>
+#include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace kinescape::dsmc {
 
+/// Seconds in the runs of one phase of a timed team.
+struct PhaseTimes {
+  std::uint64_t runs = 0;
+  double wall = 0;           // on the calling thread, from the start of the hand-off to the last thread's end
+  std::vector<double> busy;  // per thread: in its task
+};
+
 class ThreadTeam {
  public:
-  explicit ThreadTeam(int threads);
+  explicit ThreadTeam(int threads, bool timed = false);
   ~ThreadTeam();
   ThreadTeam(const ThreadTeam&) = delete;
   ThreadTeam& operator=(const ThreadTeam&) = delete;
 
   int size() const { return static_cast<int>(workers_.size()) + 1; }
+  bool timed() const { return timed_; }
+  const std::map<std::string, PhaseTimes>& phase_times() const { return times_; }
+  static double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
   template <class Task>
-  void run(Task&& task) {
+  void run(const char* phase, Task&& task) {
+    if (!timed_) return run_untimed(task);
+    PhaseTimes& times = times_[phase];
+    times.busy.resize(static_cast<std::size_t>(size()));
+    const double start = now();
+    run_untimed([&](int t) {
+      const double begin = now();
+      task(t);
+      times.busy[static_cast<std::size_t>(t)] += now() - begin;  // one element per thread
+    });
+    times.wall += now() - start;
+    ++times.runs;
+  }
+
+ private:
+  template <class Task>
+  void run_untimed(Task&& task) {
     if (workers_.empty()) {
       task(0);
       return;
     }
     context_ = &task;
-    invoke_ = [](void* context, int t) { (*static_cast<Task*>(context))(t); };
+    invoke_ = [](void* context, int t) { (*static_cast<std::remove_reference_t<Task>*>(context))(t); };
     start_phase();
     task(0);
     finish_phase();
   }
-
- private:
   void start_phase();
   void finish_phase();
   void work(int t);
@@ -48,6 +78,8 @@ class ThreadTeam {
   std::atomic<std::uint64_t> generation_{0};  // bumped to start a phase
   std::atomic<int> pending_{0};               // workers still running the current phase
   std::atomic<bool> stop_{false};
+  bool timed_;
+  std::map<std::string, PhaseTimes> times_;
 };
 
 }  // namespace kinescape::dsmc
