@@ -7,10 +7,10 @@
 #include "kinescape/error.hpp"
 
 #include <cstring>
-#include <stdexcept>
 #include <istream>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 
 namespace kinescape::dsmc {
 

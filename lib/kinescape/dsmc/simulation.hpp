@@ -139,13 +139,13 @@ class Simulation {
   /// The sampling batches in order: end time (R0/C0), Phi/Phi00 and energy escape rate of each.
   const std::vector<double>& batch_end_times() const { return batch_end_times_; }
   const BatchSeries& phi_batches() const { return phi_batches_; }
+  const BatchSeries& energy_batches() const { return energy_batches_; }
+  /// With escape probes: each batch's Phi/Phi00 from the count of real escapes (phi_batches() holds the probes').
+  const BatchSeries& direct_batches() const { return direct_batches_; }
   /// With KINESCAPE_PHASE_TIMES=1 in the environment: the parallel phases' times, and the steps' wall seconds
   /// (the part outside the phases runs on one thread). Since this process started, not across a resume.
   const ThreadTeam& team() const { return *team_; }
   double step_seconds() const { return step_seconds_; }
-  const BatchSeries& energy_batches() const { return energy_batches_; }
-  /// With escape probes: each batch's Phi/Phi00 from the count of real escapes (phi_batches() holds the probes').
-  const BatchSeries& direct_batches() const { return direct_batches_; }
 
  private:
   void step();  // one time step: move, inject, sort, collide and sample
