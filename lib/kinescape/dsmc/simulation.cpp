@@ -550,39 +550,66 @@ void Simulation::count_keys(int t, std::size_t begin, std::size_t end) {
 
 void Simulation::order_by_keys() {
   const int T = config_.threads;
-  const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
+  const auto S = static_cast<std::uint32_t>(config_.subcells);
+  const std::uint32_t keys = mesh_.cells() * S;
   const std::size_t n = parts_.size();
-  // Exclusive prefix over (key, thread) so each thread scatters into its own slots: deterministic.
-  std::uint32_t running = 0;
-  offsets_.assign(keys + 1, 0);
-  for (std::uint32_t k = 0; k <= keys; ++k) {
-    offsets_[k] = running;
-    for (int t = 0; t < T; ++t) {
-      const std::uint32_t c = hist_[t][k];
-      hist_[t][k] = running;
-      running += c;
+  // The exclusive prefix over (key, thread) of keys [first, last), from `running` molecules before them: each
+  // thread then scatters into its own slots, deterministic.
+  const auto prefix = [&](std::uint32_t first, std::uint32_t last, std::uint32_t running) {
+    for (std::uint32_t key = first; key < last; ++key) {
+      offsets_[key] = running;
+      for (auto& h : hist_) {
+        const std::uint32_t c = h[key];
+        h[key] = running;
+        running += c;
+      }
     }
-  }
-  const std::size_t live = offsets_[keys];
-  scratch_.resize(live);
+  };
+  // On many keys the threads share the prefix, each over the keys of its own cells (where its counts are, in its
+  // cache), with two barriers in the scatter phase; on few, one thread does it alone, before. Measured on 2
+  // threads (KINESCAPE_PHASE_TIMES=1, session 27): lambda0 = 0, Kn0 = 1e-3, R1 = 5 (2024 keys), by one thread the
+  // prefix took 0.47 s of 15.4 (perf; the other thread's counts cross between the cores a cache line at a time),
+  // shared the steps' serial part fell 0.70 -> 0.20 s and the scatter rose 2.94 -> 3.10 s; lambda0 = 10,
+  // Kn0 = 0.01, R1 = 12 (336 keys, 2000 molecules a step), shared the serial part fell 0.78 -> 0.60 s and the
+  // scatter rose 1.95 -> 2.65 s.
+  constexpr std::uint32_t shared_prefix_keys = 1024;
+  const bool shared_prefix = T > 1 && keys >= shared_prefix_keys;
+  offsets_.resize(keys + 1);
+  key_range_total_.resize(static_cast<std::size_t>(T));
+  if (!shared_prefix) prefix(0, keys + 1, 0);
+  scratch_.resize(n);  // at least the live ones
   // Each thread scatters the molecules it counted (its range of the order before this sort, in its cache: equal
   // shares of the molecules scattered by either thread were measured 3% slower in all, with the move's split
   // balanced by collision work; session 26, equal shares counted in pieces by the move: the scatter 3.1 -> 2.85 s,
   // the collisions after it +0.17 s, of 16 s at lambda0 = 0, Kn0 = 1e-3).
   team_->run("scatter", [&](int t) {
+    const auto k = static_cast<std::size_t>(t);
+    if (shared_prefix) {
+      const std::uint32_t first = thread_cell_[k] * S;
+      const std::uint32_t last = k + 1 == thread_cell_.size() - 1 ? keys + 1 : thread_cell_[k + 1] * S;
+      std::uint32_t total = 0;
+      for (const auto& h : hist_)
+        for (std::uint32_t key = first; key < last; ++key) total += h[key];
+      key_range_total_[k] = total;
+      team_->barrier(t);
+      prefix(first, last, std::accumulate(key_range_total_.begin(), key_range_total_.begin() + t, 0u));
+      team_->barrier(t);
+    }
     const auto [begin, end] = thread_range(t, n);
-    auto& h = hist_[t];
+    auto& h = hist_[k];
     for (std::size_t i = begin; i < end; ++i) {
-      const std::uint32_t k = key_[i];
-      if (k >= keys) continue;
-      const std::uint32_t j = h[k]++;
+      const std::uint32_t key = key_[i];
+      if (key >= keys) continue;
+      const std::uint32_t j = h[key]++;
       scratch_.r[j] = parts_.r[i];
       scratch_.vr[j] = parts_.vr[i];
       scratch_.vt1[j] = parts_.vt1[i];
       scratch_.vt2[j] = parts_.vt2[i];
     }
   });
+  const std::size_t live = offsets_[keys];
   std::swap(parts_, scratch_);
+  parts_.resize(live);
   key_.resize(live);
 }
 

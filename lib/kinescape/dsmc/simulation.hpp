@@ -221,6 +221,7 @@ class Simulation {
   std::vector<std::uint32_t> key_;      // per molecule: cell * subcells + sub-cell, or dead
   std::vector<double> sub_scale_;       // per cell: subcells / width
   std::vector<std::vector<std::uint32_t>> hist_;  // per thread: key counts (sort scratch)
+  std::vector<std::uint32_t> key_range_total_;     // per thread: molecules in the keys of its cells (sort scratch)
   std::vector<NtcState> ntc_;
   std::vector<std::uint32_t> thread_cell_;  // per thread: first cell it works, and cells
   std::vector<std::size_t> thread_begin_;   // per thread: its first molecule, and the end of the sorted ones

@@ -1,5 +1,6 @@
 #include "kinescape/dsmc/thread_team.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -36,7 +37,7 @@ T wait_while_equal(const std::atomic<T>& value, T old) {
 
 }  // namespace
 
-ThreadTeam::ThreadTeam(int threads, bool timed) : timed_(timed) {
+ThreadTeam::ThreadTeam(int threads, bool timed) : timed_(timed), waited_(static_cast<std::size_t>(std::max(threads, 1)), 0.0) {
   for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
 }
 
@@ -55,6 +56,22 @@ void ThreadTeam::start_phase() {
 
 void ThreadTeam::finish_phase() {
   for (int left = pending_.load(std::memory_order_acquire); left != 0;) left = wait_while_equal(pending_, left);
+}
+
+void ThreadTeam::barrier(int t) {
+  if (workers_.empty()) return;
+  const double begin = timed_ ? now() : 0;
+  // The round cannot change before this thread arrives; the last to arrive resets the count for the next
+  // barrier before it releases the others (the release orders the two).
+  const std::uint64_t round = barrier_round_.load(std::memory_order_acquire);
+  if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == size()) {
+    arrived_.store(0, std::memory_order_relaxed);
+    barrier_round_.fetch_add(1, std::memory_order_acq_rel);
+    barrier_round_.notify_all();
+  } else {
+    wait_while_equal(barrier_round_, round);
+  }
+  if (timed_) waited_[static_cast<std::size_t>(t)] += now() - begin;
 }
 
 void ThreadTeam::work(int t) {

@@ -1,8 +1,10 @@
 #pragma once
 // A fixed team of threads for the DSMC step's parallel phases (move, sort, collide): run(phase, task) calls
-// task(t) for t = 0 .. size()-1, t = 0 on the caller, and returns when all are done. A timed team also adds up,
+// task(t) for t = 0 .. size()-1, t = 0 on the caller, and returns when all are done; inside a task, barrier(t)
+// waits until every thread's task has reached it (cheaper than ending the phase). A timed team also adds up,
 // per phase name, the phase's wall time and each thread's time in its task (what `KINESCAPE_PHASE_TIMES=1
-// kinescape run ...` prints): a phase's wall time beyond its busiest thread's is hand-off and per-run imbalance.
+// kinescape run ...` prints; waits at barriers are not busy): a phase's wall time beyond its busiest thread's is
+// hand-off and per-run imbalance.
 //
 // Why not OpenMP: a step has four short phases (tens of microseconds at a few thousand molecules), and
 // libgomp's waiting threads either spin without bound (stalling everything else on a shared 2-core
@@ -39,6 +41,8 @@ class ThreadTeam {
   bool timed() const { return timed_; }
   const std::map<std::string, PhaseTimes>& phase_times() const { return times_; }
   static double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+  /// Called by every thread t of a running task: returns once all have called it.
+  void barrier(int t);
 
   template <class Task>
   void run(const char* phase, Task&& task) {
@@ -47,9 +51,10 @@ class ThreadTeam {
     times.busy.resize(static_cast<std::size_t>(size()));
     const double start = now();
     run_untimed([&](int t) {
-      const double begin = now();
+      const auto k = static_cast<std::size_t>(t);  // one element per thread
+      const double begin = now(), waited = waited_[k];
       task(t);
-      times.busy[static_cast<std::size_t>(t)] += now() - begin;  // one element per thread
+      times.busy[k] += now() - begin - (waited_[k] - waited);
     });
     times.wall += now() - start;
     ++times.runs;
@@ -78,7 +83,10 @@ class ThreadTeam {
   std::atomic<std::uint64_t> generation_{0};  // bumped to start a phase
   std::atomic<int> pending_{0};               // workers still running the current phase
   std::atomic<bool> stop_{false};
+  std::atomic<int> arrived_{0};                // threads at the current barrier
+  std::atomic<std::uint64_t> barrier_round_{0};  // bumped by the last to arrive
   bool timed_;
+  std::vector<double> waited_;  // per thread, when timed: seconds at barriers
   std::map<std::string, PhaseTimes> times_;
 };
 
