@@ -284,6 +284,13 @@ void Simulation::apply_levels() {
     zone_factor_[c] = std::ldexp(1.0, -cell_zone_[c]);
     cell_weight_[c] = weight_ * static_cast<double>(1u << cell_level_[c]) * zone_factor_[c];
   }
+  // partition_threads()'s per-cell factors (it runs every step, on one thread).
+  cell_move_cost_.resize(cells);
+  cell_pair_factor_.resize(cells);
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    cell_move_cost_[c] = move_cost(c);
+    cell_pair_factor_[c] = 0.5 * cell_dt(c) * cell_weight_[c] / mesh_.volume(c);
+  }
   level_begin_cell_.assign(static_cast<std::size_t>(config_.step_levels) + 1, cells);
   for (std::uint32_t c = cells; c-- > 0;)
     for (int k = 0; k <= cell_level_[c]; ++k) level_begin_cell_[static_cast<std::size_t>(k)] = c;
@@ -618,7 +625,8 @@ bool Simulation::partition_threads() {
   // molecules it worked in the phase before, still in its core's cache. (Measured at lambda0 = 0, Kn0 = 1e-3: a
   // collide split of its own, balanced by collision work, made the next move 20-40% slower, and 16 interleaved
   // blocks per thread, which balanced every phase, made the move 30% slower.) The ranges are of about equal work:
-  // a molecule's move, count and scatter, and collision_cost per NTC candidate pair the cell draws at its running
+  // a molecule's move (move_cost(): more where the orbit needs sub-steps, as in free molecular flow near R0), count
+  // and scatter, and collision_cost per NTC candidate pair the cell draws at its running
   // majorant (read here, between phases, though the collisions raise it: the split must be the same for a step's
   // collisions and the next move, which may run in one phase). The dense cells near R0 hold most candidates, and
   // there the majorant rises most above its initial value.
@@ -647,8 +655,8 @@ bool Simulation::partition_threads() {
   for (std::uint32_t c = 0; c < cells; ++c) {
     const double count = offsets_[(c + 1) * S] - offsets_[c * S];
     const double majorant = config_.collisions ? ntc_[c].sigma_g_max : 0.0;
-    const double candidates = 0.5 * count * count * cell_dt(c) * cell_weight_[c] * majorant / mesh_.volume(c);
-    cost_[c + 1] = cost_[c] + count + collision_cost * candidates;
+    const double candidates = count * count * majorant * cell_pair_factor_[c];
+    cost_[c + 1] = cost_[c] + count * cell_move_cost_[c] + collision_cost * candidates;
   }
   std::uint32_t c = 0;
   for (std::size_t t = 1; t < T; ++t) {
@@ -658,6 +666,18 @@ bool Simulation::partition_threads() {
     thread_begin_[t] = offsets_[c * S];
   }
   return sorted;
+}
+
+double Simulation::move_cost(std::uint32_t c) const {
+  if (mover_.gm == 0) return 1;  // straight flight
+  const double inv_r = 1 / mesh_.center(c), h = cell_dt(c) / mover_.accuracy;
+  const double steps2 = 2 * inv_r * inv_r * (mover_.gm * inv_r + 1.5) * h * h;  // rate^2 as in KeplerMover::advance
+  // Each sub-step beyond the first at 0.9 of a whole molecule's step: measured on 2 threads in free molecular flow
+  // (`--lambda0 2 --kn0 1 --r1 4 --collisions off --particles-per-cell 2000`, KINESCAPE_PHASE_TIMES=1: the
+  // threads' busy time 3.62 / 1.10 s split by molecules; 2.20 / 1.93 at 0.9; 2.24 / 1.86 at 0.7 and 0.8; 2.06 /
+  // 2.77 at 1, a cell further: the few wide cells there make the split coarse).
+  constexpr double substep_cost = 0.9;
+  return steps2 > 1 ? 1 + substep_cost * (std::sqrt(steps2) - 1) : 1.0;
 }
 
 std::pair<std::size_t, std::size_t> Simulation::thread_range(int t, std::size_t n) const {

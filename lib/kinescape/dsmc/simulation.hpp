@@ -189,6 +189,9 @@ class Simulation {
   /// The work split of the parallel phases (move, sort, collide) from the sorted order (offsets_); false when
   /// there was none for the current mesh (the split then follows the molecule count).
   bool partition_threads();
+  /// A molecule's move in cell c against one of a single leapfrog sub-step (where the gas is collisional, all of
+  /// them): the sub-steps KeplerMover::advance takes at a thermal molecule's rate (v^2 = 1.5 C0^2), at least one.
+  double move_cost(std::uint32_t c) const;
   /// The molecules thread t works in a phase over n: its cells' of the sorted order, and for the last thread
   /// also those appended since the sort.
   std::pair<std::size_t, std::size_t> thread_range(int t, std::size_t n) const;
@@ -226,6 +229,8 @@ class Simulation {
   std::vector<std::uint32_t> thread_cell_;  // per thread: first cell it works, and cells
   std::vector<std::size_t> thread_begin_;   // per thread: its first molecule, and the end of the sorted ones
   std::vector<double> cost_;                // partition_threads(): the work of cells [0, c)
+  std::vector<double> cell_move_cost_;      // per cell: move_cost()
+  std::vector<double> cell_pair_factor_;    // per cell: NTC candidates / (molecules^2 majorant)
   std::unique_ptr<ThreadTeam> team_;    // config_.threads threads for the parallel phases of a step
   double step_seconds_ = 0;             // in step(), when the team is timed
   std::vector<Engine> streams_;         // one per thread
