@@ -17,6 +17,12 @@ struct KeplerMover {
   double gm = 0;           // GM in R0 C0^2
   double accuracy = 1e-2;  // sub-step h so that h * (orbital rate + speed / r) <= accuracy
 
+  /// The squared rate that sets the sub-steps at r and speed^2 v2 (>= (omega + v/r)^2): a sub-step h keeps
+  /// h^2 rate2 <= accuracy^2.
+  [[gnu::always_inline]] static double step_rate2(double gm, double r, double v2) {
+    return 2 * (gm / (r * r * r) + v2 / (r * r));
+  }
+
   /// Advances a molecule at r with radial speed vr and tangential speed^2 vt2 by dt. Returns
   /// r_old / r_new: the factor that scales the tangential components (angular momentum conservation).
   [[gnu::always_inline]] double advance(double& r, double& vr, double vt2, double dt) const {
@@ -27,7 +33,7 @@ struct KeplerMover {
     // In-plane coordinates: x along the initial radius, y = vt * Y along the initial v_t.
     double x = r, Y = 0, vx = vr, VY = 1;
     int substeps = 1;
-    const double rate2 = 2 * (gm / (r * r * r) + (vr * vr + vt2) / (r * r));  // >= (omega + v/r)^2
+    const double rate2 = step_rate2(gm, r, vr * vr + vt2);
     if (rate2 * dt * dt > accuracy * accuracy) substeps = static_cast<int>(std::ceil(std::sqrt(rate2) * dt / accuracy));
     const double h = dt / substeps;
     double r2 = r * r, rr = r;
@@ -90,7 +96,7 @@ struct KeplerMover {
       const double r0 = r[k], v0 = vr[k], t2 = vt1[k] * vt1[k] + vt2[k] * vt2[k];
       const double energy2 = v0 * v0 + t2 - 2 * gm / r0;
       const double ang2 = r0 * r0 * t2;
-      const double rate2 = 2 * (gm / (r0 * r0 * r0) + (v0 * v0 + t2) / (r0 * r0));
+      const double rate2 = step_rate2(gm, r0, v0 * v0 + t2);
       const double f0 = gm * (0.5 * dt) / (r0 * r0 * r0);  // the first half kick (Y = 0: VY stays 1)
       double vx = v0 - f0 * r0, VY = 1;
       const double x = r0 + dt * vx, Y = dt;
@@ -115,7 +121,7 @@ struct KeplerMover {
   /// advance() where it takes at most 8 sub-steps, advance_exact() beyond: the cheaper of the two (measured on
   /// these machines, -O2: a leapfrog sub-step ~14 ns, an exact solve 100-190 ns).
   double advance_long(double& r, double& vr, double vt2, double dt) const {
-    const double rate2 = 2 * (gm / (r * r * r) + (vr * vr + vt2) / (r * r));
+    const double rate2 = step_rate2(gm, r, vr * vr + vt2);
     return rate2 * dt * dt > 64 * accuracy * accuracy ? advance_exact(r, vr, vt2, dt) : advance(r, vr, vt2, dt);
   }
 

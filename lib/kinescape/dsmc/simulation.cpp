@@ -670,8 +670,8 @@ bool Simulation::partition_threads() {
 
 double Simulation::move_cost(std::uint32_t c) const {
   if (mover_.gm == 0) return 1;  // straight flight
-  const double inv_r = 1 / mesh_.center(c), h = cell_dt(c) / mover_.accuracy;
-  const double steps2 = 2 * inv_r * inv_r * (mover_.gm * inv_r + 1.5) * h * h;  // rate^2 as in KeplerMover::advance
+  const double h = cell_dt(c) / mover_.accuracy;
+  const double steps2 = KeplerMover::step_rate2(mover_.gm, mesh_.center(c), 1.5) * h * h;
   // Each sub-step beyond the first at 0.9 of a whole molecule's step: measured on 2 threads in free molecular flow
   // (`--lambda0 2 --kn0 1 --r1 4 --collisions off --particles-per-cell 2000`, KINESCAPE_PHASE_TIMES=1: the
   // threads' busy time 3.62 / 1.10 s split by molecules; 2.20 / 1.93 at 0.9; 2.24 / 1.86 at 0.7 and 0.8; 2.06 /
