@@ -337,13 +337,12 @@ void Simulation::inject() {
   }
 }
 
-void Simulation::move_molecules(int t) {
-  const std::size_t n = parts_.size();
+void Simulation::move_molecules(int t, const ThreadSplit& split, std::size_t n) {
   const double r1 = mesh_.r1();
   const auto S = static_cast<std::uint32_t>(config_.subcells);
   const double launch_radius = probing() ? probes_.radius() : INFINITY;  // no launches when not probing
   const bool zoned = cell_zone_.back() > 0;
-  const auto [begin, end] = thread_range(t, n);
+  const auto [begin, end] = thread_range(split, t, n);
   double my_esc = 0, my_esc_energy = 0, my_abs = 0;  // per thread, written back once (no false sharing)
   auto& launches = probes_.launches(t);
   auto& clones = clones_[static_cast<std::size_t>(t)];
@@ -540,12 +539,16 @@ void Simulation::sort() {
   // Stable counting sort by (cell, sub-cell) key, computed where molecules moved; dead molecules
   // (key `dead`) drop out. Sub-cells keep collision partners close and the order within a cell
   // nearly radial.
+  count_threads();
+  order_by_keys();
+}
+
+void Simulation::count_threads() {
   partition_threads();
   team_->run("sort count", [&](int t) {
-    const auto [begin, end] = thread_range(t, parts_.size());
+    const auto [begin, end] = thread_range(split_, t, parts_.size());
     count_keys(t, begin, end);
   });
-  order_by_keys();
 }
 
 void Simulation::count_keys(int t, std::size_t begin, std::size_t end) {
@@ -556,71 +559,116 @@ void Simulation::count_keys(int t, std::size_t begin, std::size_t end) {
 }
 
 void Simulation::order_by_keys() {
-  const int T = config_.threads;
-  const auto S = static_cast<std::uint32_t>(config_.subcells);
-  const std::uint32_t keys = mesh_.cells() * S;
+  const bool shared = begin_sort();
+  const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
+  team_->run("sort", [&](int t) {
+    if (shared) share_prefix(t);
+    scatter(t, 0, keys, true);
+  });
+  end_sort();
+}
+
+bool Simulation::begin_sort() {
+  const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
   const std::size_t n = parts_.size();
-  // The exclusive prefix over (key, thread) of keys [first, last), from `running` molecules before them: each
-  // thread then scatters into its own slots, deterministic.
-  const auto prefix = [&](std::uint32_t first, std::uint32_t last, std::uint32_t running) {
-    for (std::uint32_t key = first; key < last; ++key) {
-      offsets_[key] = running;
-      for (auto& h : hist_) {
-        const std::uint32_t c = h[key];
-        h[key] = running;
-        running += c;
-      }
-    }
-  };
   // On many keys the threads share the prefix, each over the keys of its own cells (where its counts are, in its
-  // cache), with two barriers in the scatter phase; on few, one thread does it alone, before. Measured on 2
-  // threads (KINESCAPE_PHASE_TIMES=1, session 27): lambda0 = 0, Kn0 = 1e-3, R1 = 5 (2024 keys), by one thread the
+  // cache), with two barriers; on few, one thread does it alone, before. Measured on 2 threads
+  // (KINESCAPE_PHASE_TIMES=1, session 27): lambda0 = 0, Kn0 = 1e-3, R1 = 5 (2024 keys), by one thread the
   // prefix took 0.47 s of 15.4 (perf; the other thread's counts cross between the cores a cache line at a time),
   // shared the steps' serial part fell 0.70 -> 0.20 s and the scatter rose 2.94 -> 3.10 s; lambda0 = 10,
   // Kn0 = 0.01, R1 = 12 (336 keys, 2000 molecules a step), shared the serial part fell 0.78 -> 0.60 s and the
   // scatter rose 1.95 -> 2.65 s.
   constexpr std::uint32_t shared_prefix_keys = 1024;
-  const bool shared_prefix = T > 1 && keys >= shared_prefix_keys;
+  const bool shared = config_.threads > 1 && keys >= shared_prefix_keys;
   offsets_.resize(keys + 1);
-  key_range_total_.resize(static_cast<std::size_t>(T));
-  if (!shared_prefix) prefix(0, keys + 1, 0);
-  scratch_.resize(n);  // at least the live ones
+  key_range_total_.resize(static_cast<std::size_t>(config_.threads));
+  scatter_split_.cell = split_.cell;
+  scatter_split_.begin = split_.begin;
+  std::swap(parts_, scratch_);
+  std::swap(key_, sort_keys_);
+  parts_.resize(n);  // at least the live ones
+  key_.resize(n);
+  if (!shared) prefix_keys(0, keys + 1, 0);
+  return shared;
+}
+
+void Simulation::prefix_keys(std::uint32_t first, std::uint32_t last, std::uint32_t running) {
+  for (std::uint32_t key = first; key < last; ++key) {
+    offsets_[key] = running;
+    for (auto& h : hist_) {
+      const std::uint32_t c = h[key];
+      h[key] = running;
+      running += c;
+    }
+  }
+}
+
+void Simulation::share_prefix(int t) {
+  // Equal shares of the keys (with the dead ones' count last): each key reads every thread's count alike, and
+  // the barriers wait for the thread with most keys (shares by the threads' cells: the scatter and collisions'
+  // phase waited 0.72 s of 14.8 at lambda0 = 0, Kn0 = 1e-3, R1 = 5 on 2 threads).
+  const auto k = static_cast<std::size_t>(t);
+  const std::size_t keys = mesh_.cells() * static_cast<std::size_t>(config_.subcells) + 1;
+  const auto T = static_cast<std::size_t>(config_.threads);
+  const auto first = static_cast<std::uint32_t>(keys * k / T), last = static_cast<std::uint32_t>(keys * (k + 1) / T);
+  std::uint32_t total = 0;
+  for (const auto& h : hist_)
+    for (std::uint32_t key = first; key < last; ++key) total += h[key];
+  key_range_total_[k] = total;
+  team_->barrier(t);
+  prefix_keys(first, last, std::accumulate(key_range_total_.begin(), key_range_total_.begin() + t, 0u));
+  team_->barrier(t);
+}
+
+void Simulation::scatter(int t, std::uint32_t lo, std::uint32_t hi, bool inside) {
   // Each thread scatters the molecules it counted (its range of the order before this sort, in its cache: equal
   // shares of the molecules scattered by either thread were measured 3% slower in all, with the move's split
   // balanced by collision work; session 26, equal shares counted in pieces by the move: the scatter 3.1 -> 2.85 s,
   // the collisions after it +0.17 s, of 16 s at lambda0 = 0, Kn0 = 1e-3).
-  team_->run("scatter", [&](int t) {
-    const auto k = static_cast<std::size_t>(t);
-    if (shared_prefix) {
-      const std::uint32_t first = thread_cell_[k] * S;
-      const std::uint32_t last = k + 1 == thread_cell_.size() - 1 ? keys + 1 : thread_cell_[k + 1] * S;
-      std::uint32_t total = 0;
-      for (const auto& h : hist_)
-        for (std::uint32_t key = first; key < last; ++key) total += h[key];
-      key_range_total_[k] = total;
-      team_->barrier(t);
-      prefix(first, last, std::accumulate(key_range_total_.begin(), key_range_total_.begin() + t, 0u));
-      team_->barrier(t);
-    }
-    const auto [begin, end] = thread_range(t, n);
-    auto& h = hist_[k];
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::uint32_t key = key_[i];
-      if (key >= keys) continue;
-      const std::uint32_t j = h[key]++;
-      scratch_.r[j] = parts_.r[i];
-      scratch_.vr[j] = parts_.vr[i];
-      scratch_.vt1[j] = parts_.vt1[i];
-      scratch_.vt2[j] = parts_.vt2[i];
-    }
-  });
-  const std::size_t live = offsets_[keys];
-  std::swap(parts_, scratch_);
+  const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
+  const std::uint32_t width = hi - lo;  // a key in [lo, hi): key - lo < width, unsigned (dead keys >= keys >= hi)
+  const auto [begin, end] = thread_range(scatter_split_, t, scratch_.size());
+  // The arrays' addresses held in locals: the compiler cannot tell that the stores leave the vectors unchanged.
+  std::uint32_t* slot = hist_[static_cast<std::size_t>(t)].data();
+  const std::uint32_t* key = sort_keys_.data();
+  const double *r = scratch_.r.data(), *vr = scratch_.vr.data(), *vt1 = scratch_.vt1.data(), *vt2 = scratch_.vt2.data();
+  double *to_r = parts_.r.data(), *to_vr = parts_.vr.data(), *to_vt1 = parts_.vt1.data(), *to_vt2 = parts_.vt2.data();
+  const auto place = [&](std::size_t i) {
+    const std::uint32_t j = slot[key[i]]++;
+    to_r[j] = r[i];
+    to_vr[j] = vr[i];
+    to_vt1[j] = vt1[i];
+    to_vt2[j] = vt2[i];
+  };
+  if (inside) {
+    for (std::size_t i = begin; i < end; ++i)
+      if (key[i] - lo < width) place(i);
+    return;
+  }
+  // The molecules bound for other threads' cells are few, those that crossed a boundary of the split: a block of
+  // keys without one is passed over by a test the compiler vectorizes (a scalar test of every key cost 1 s of
+  // 15 per thread at lambda0 = 0, Kn0 = 1e-3, R1 = 5).
+  const auto leaves = [&](std::uint32_t key) {  // no branch: the block's loop vectorizes
+    return static_cast<std::uint32_t>(key < keys) & static_cast<std::uint32_t>(key - lo >= width);
+  };
+  constexpr std::size_t block = 64;
+  for (std::size_t b = begin; b < end; b += block) {
+    const std::size_t e = std::min(b + block, end);
+    std::uint32_t any = 0;
+    for (std::size_t i = b; i < e; ++i) any |= leaves(key[i]);
+    if (any == 0) continue;
+    for (std::size_t i = b; i < e; ++i)
+      if (leaves(key[i])) place(i);
+  }
+}
+
+void Simulation::end_sort() {
+  const std::size_t live = offsets_.back();
   parts_.resize(live);
   key_.resize(live);
 }
 
-bool Simulation::partition_threads() {
+bool Simulation::split_threads(ThreadSplit& split) const {
   // One contiguous range of cells per thread, the same in every phase: a thread moves, sorts and collides the
   // molecules it worked in the phase before, still in its core's cache. (Measured at lambda0 = 0, Kn0 = 1e-3: a
   // collide split of its own, balanced by collision work, made the next move 20-40% slower, and 16 interleaved
@@ -637,12 +685,12 @@ bool Simulation::partition_threads() {
   const std::uint32_t cells = mesh_.cells();
   const bool sorted = offsets_.size() == cells * S + 1 && offsets_.back() <= parts_.size();
   const std::size_t total = sorted ? offsets_.back() : parts_.size();
-  thread_cell_.assign(T + 1, cells);
-  thread_begin_.assign(T + 1, total);
-  thread_cell_[0] = 0;
-  thread_begin_[0] = 0;
+  split.cell.assign(T + 1, cells);
+  split.begin.assign(T + 1, total);
+  split.cell[0] = 0;
+  split.begin[0] = 0;
   if (!sorted || T == 1) {
-    for (std::size_t t = 1; t < T; ++t) thread_begin_[t] = total * t / T;
+    for (std::size_t t = 1; t < T; ++t) split.begin[t] = total * t / T;
     return sorted;
   }
   // Measured on 2 threads (wall ns per particle-step; KINESCAPE_PHASE_TIMES=1 for each thread's busy time): at the
@@ -650,20 +698,21 @@ bool Simulation::partition_threads() {
   // dense cells busy 12.0 s against 8.3 s) and 8.2-8.3 at lambda0 = 0, Kn0 = 1e-3, R1 = 5; at the running
   // majorant with 4, 22.5 (5.8 against 5.4 s) and 8.3; with 3 or 6, 23.1-24.2 and 8.2-8.4.
   constexpr double collision_cost = 4;
-  cost_.resize(cells + 1);
-  cost_[0] = 0;
+  auto& cost = split.cost;
+  cost.resize(cells + 1);
+  cost[0] = 0;
   for (std::uint32_t c = 0; c < cells; ++c) {
     const double count = offsets_[(c + 1) * S] - offsets_[c * S];
     const double majorant = config_.collisions ? ntc_[c].sigma_g_max : 0.0;
     const double candidates = count * count * majorant * cell_pair_factor_[c];
-    cost_[c + 1] = cost_[c] + count * cell_move_cost_[c] + collision_cost * candidates;
+    cost[c + 1] = cost[c] + count * cell_move_cost_[c] + collision_cost * candidates;
   }
   std::uint32_t c = 0;
   for (std::size_t t = 1; t < T; ++t) {
-    const double target = cost_[cells] * static_cast<double>(t) / static_cast<double>(T);
-    while (c < cells && cost_[c] < target) ++c;
-    thread_cell_[t] = c;
-    thread_begin_[t] = offsets_[c * S];
+    const double target = cost[cells] * static_cast<double>(t) / static_cast<double>(T);
+    while (c < cells && cost[c] < target) ++c;
+    split.cell[t] = c;
+    split.begin[t] = offsets_[c * S];
   }
   return sorted;
 }
@@ -680,25 +729,46 @@ double Simulation::move_cost(std::uint32_t c) const {
   return steps2 > 1 ? 1 + substep_cost * (std::sqrt(steps2) - 1) : 1.0;
 }
 
-std::pair<std::size_t, std::size_t> Simulation::thread_range(int t, std::size_t n) const {
+std::pair<std::size_t, std::size_t> Simulation::thread_range(const ThreadSplit& split, int t, std::size_t n) {
   const auto k = static_cast<std::size_t>(t);
-  return {thread_begin_[k], k + 1 == thread_begin_.size() - 1 ? n : thread_begin_[k + 1]};
+  return {split.begin[k], k + 1 == split.begin.size() - 1 ? n : split.begin[k + 1]};
 }
 
-void Simulation::collide_and_sample() {
+void Simulation::sort_collide_and_sample() {
   const int T = config_.threads;
   const auto S = static_cast<std::uint32_t>(config_.subcells);
+  const std::uint32_t keys = mesh_.cells() * S;
   const auto cell_begin = [&](std::uint32_t c) { return offsets_[c * S]; };
-  partition_threads();
+  // The sort and the collisions in one phase: a thread first scatters the molecules bound for the other threads'
+  // cells, meets them at a barrier, then scatters its own and collides its cells at once, so that neither the
+  // sort's imbalance nor the collisions' waits for the slower thread alone (measured in session 27 on 2 threads at
+  // lambda0 = 0, Kn0 = 1e-3, R1 = 5 as separate phases: the slower thread's scatter plus the slower thread's
+  // collisions 13.99 s busy, either thread's own sum 13.63 and 13.33 s). The split of the collisions (and the
+  // next move) needs the sorted counts: with a shared prefix each thread computes its copy after the prefix.
+  const bool shared = begin_sort();
+  if (!shared) partition_threads();
+  if (shared) next_split_.resize(static_cast<std::size_t>(T));
   // The next step's move, by each thread right after its collisions (its molecules, in its cache, and its stream
   // next in the same order), when nothing happens between the two steps: one hand-off between threads less, and
   // a thread with few collisions starts moving instead of waiting for the other's dense cells. Same bytes.
   const bool move_ahead = next_step_is_plain();
   std::vector<double> coll(T, 0);
-  team_->run("collide (and the next move)", [&](int t) {
+  team_->run("sort and collide (and the next move)", [&](int t) {
+    const auto k = static_cast<std::size_t>(t);
+    if (shared) {
+      share_prefix(t);
+      split_threads(next_split_[k]);
+    }
+    const ThreadSplit& split = shared ? next_split_[k] : split_;
+    const std::uint32_t first_cell = split.cell[k], end_cell = split.cell[k + 1];
+    if (T > 1) {
+      scatter(t, first_cell * S, end_cell * S, false);
+      team_->barrier(t);
+    }
+    scatter(t, first_cell * S, end_cell * S, true);
     Engine& rng = streams_[t];
     double my_coll = 0;
-    for (std::uint32_t c = thread_cell_[t]; c < thread_cell_[t + 1]; ++c) {
+    for (std::uint32_t c = first_cell; c < end_cell; ++c) {
       const std::uint32_t begin = cell_begin(c), end = offsets_[(c + 1) * S];
       if (config_.collisions) {
         // A weight zone's copies of one molecule sit at one radius: a sub-cell holding them would give its
@@ -720,7 +790,7 @@ void Simulation::collide_and_sample() {
     // Each histogram is one cell's, so one thread's: filled before that thread moves on.
     for (std::size_t h = 0; h < histograms_.size() && phase_ == Phase::sampling; ++h) {
       const std::uint32_t c = histogram_cells_[h];
-      if (c < thread_cell_[t] || c >= thread_cell_[t + 1]) continue;
+      if (c < first_cell || c >= end_cell) continue;
       auto& hist = histograms_[h];
       const double inv = 1 / hist.bin_width();
       for (std::uint32_t i = cell_begin(c); i < offsets_[(c + 1) * S]; ++i) {
@@ -729,8 +799,10 @@ void Simulation::collide_and_sample() {
       }
     }
     coll[t] = my_coll;
-    if (move_ahead) move_molecules(t);
+    if (move_ahead) move_molecules(t, split, offsets_[keys]);
   });
+  if (shared) std::swap(split_, next_split_[0]);
+  end_sort();
   for (int t = 0; t < T; ++t) collisions_ += coll[t];
   window_.steps += 1;
   moved_ahead_ = move_ahead;
@@ -754,7 +826,7 @@ void Simulation::step() {
   bool counted = true;  // a move run ahead followed the sort of the step before
   if (!moved_ahead_) {
     counted = partition_threads();
-    team_->run("move", [&](int t) { move_molecules(t); });
+    team_->run("move", [&](int t) { move_molecules(t, split_, parts_.size()); });
   }
   const std::size_t moved = move_tally_.front().molecules;
   finish_move();
@@ -763,11 +835,10 @@ void Simulation::step() {
     const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
     auto& last = hist_.back();  // the last thread's range runs to the end: the copies and the injected molecules
     for (std::size_t i = moved; i < parts_.size(); ++i) ++last[std::min(key_[i], keys)];
-    order_by_keys();
   } else {
-    sort();
+    count_threads();
   }
-  collide_and_sample();
+  sort_collide_and_sample();
   if (probing()) trace_probes();
   time_ += dt_;
   window_time_ += dt_;

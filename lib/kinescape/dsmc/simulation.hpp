@@ -148,6 +148,12 @@ class Simulation {
   double step_seconds() const { return step_seconds_; }
 
  private:
+  /// The threads' work split: one contiguous range of cells per thread.
+  struct ThreadSplit {
+    std::vector<std::uint32_t> cell;  // per thread: first cell it works, and cells
+    std::vector<std::size_t> begin;   // per thread: its first molecule, and the end of the sorted ones
+    std::vector<double> cost;         // split_threads(): the work of cells [0, c)
+  };
   void step();  // one time step: move, inject, sort, collide and sample
   void build_initial_mesh();
   void fill_barometric();
@@ -168,9 +174,9 @@ class Simulation {
   std::vector<double> group_contents() const;
   double cell_dt(std::uint32_t c) const { return dt_ * static_cast<double>(1u << cell_level_[c]); }
   void inject();
-  /// Thread t's share of the move (thread_range(t) after partition_threads()); finish_move() then adds the
+  /// Thread t's share of the move, its range of `split` over the first n molecules; finish_move() then adds the
   /// threads' tallies and the weight zones' copies, in thread order.
-  void move_molecules(int t);
+  void move_molecules(int t, const ThreadSplit& split, std::size_t n);
   void finish_move();
   /// The next step follows this one with nothing in between (no window boundary, no probes): its move may
   /// then run inside this step's collision phase.
@@ -181,27 +187,45 @@ class Simulation {
   /// shorter step over-weights a molecule's first sample in a longer-step level and under-weights it the other
   /// way (measured: cells beside level boundaries 2% low in free molecular flow).
   Fate cross_level(double& r, double& vr, double& vt, int level, int to, Engine& rng) const;
-  void sort();  // count_keys() over the threads' ranges, then order_by_keys()
+  void sort();  // count_threads(), then order_by_keys()
+  /// partition_threads(), then each thread's key counts of its range.
+  void count_threads();
   /// Thread t's key counts of the molecules [begin, end) into hist_[t].
   void count_keys(int t, std::size_t begin, std::size_t end);
-  /// The counting sort's scatter, from the counts in hist_ (one per thread, over thread_range()).
+  /// The counting sort, from the counts in hist_ (one per thread, over its range of split_): begin_sort(), then
+  /// each thread's share_prefix() where shared and scatter(), then end_sort().
   void order_by_keys();
-  /// The work split of the parallel phases (move, sort, collide) from the sorted order (offsets_); false when
-  /// there was none for the current mesh (the split then follows the molecule count).
-  bool partition_threads();
+  /// The molecules and keys to scratch_ and sort_keys_ (parts_ and key_ receive the sorted order) and, when
+  /// the threads do not share it, the exclusive prefix of the keys' counts; true when they share it.
+  bool begin_sort();
+  /// Thread t's part of the prefix shared by the threads, over the keys of its cells, between two barriers.
+  void share_prefix(int t);
+  /// The exclusive prefix over (key, thread) of keys [first, last), from `running` molecules before them: each
+  /// thread then scatters into its own slots (hist_), deterministic.
+  void prefix_keys(std::uint32_t first, std::uint32_t last, std::uint32_t running);
+  /// Thread t's molecules of the sort's input (its range of scatter_split_) whose keys lie in [lo, hi)
+  /// (inside) or outside it (not inside), each into its slot in parts_.
+  void scatter(int t, std::uint32_t lo, std::uint32_t hi, bool inside);
+  void end_sort();  // parts_ and key_ cut to the live molecules
+  /// The work split of the parallel phases (move, sort, collide) from the sorted order (offsets_) into
+  /// split_; false when there was none for the current mesh (the split then follows the molecule count).
+  bool partition_threads() { return split_threads(split_); }
+  bool split_threads(ThreadSplit& split) const;
   /// A molecule's move in cell c against one of a single leapfrog sub-step (where the gas is collisional, all of
   /// them): the sub-steps KeplerMover::advance takes at a thermal molecule's rate (v^2 = 1.5 C0^2), at least one.
   double move_cost(std::uint32_t c) const;
   /// The molecules thread t works in a phase over n: its cells' of the sorted order, and for the last thread
   /// also those appended since the sort.
-  std::pair<std::size_t, std::size_t> thread_range(int t, std::size_t n) const;
+  static std::pair<std::size_t, std::size_t> thread_range(const ThreadSplit& split, int t, std::size_t n);
   /// cell * subcells + sub-cell of r (lo(cell) <= r < hi(cell)); a multiply, no division (hot path).
   std::uint32_t sort_key(std::uint32_t cell, double r) const {
     const auto S = static_cast<std::uint32_t>(config_.subcells);
     const auto sub = static_cast<std::uint32_t>((r - mesh_.lo(cell)) * sub_scale_[cell]);
     return cell * S + (sub < S ? sub : S - 1);
   }
-  void collide_and_sample();
+  /// The sort (order_by_keys()) and the collisions in one parallel phase, the next move after them where
+  /// nothing happens between the steps.
+  void sort_collide_and_sample();
   bool probing() const { return phase_ == Phase::sampling && probes_.on(); }
   void trace_probes();
   void reset_window();
@@ -219,16 +243,17 @@ class Simulation {
   KeplerMover mover_;
   CollideVss collide_;
   ShellMesh mesh_;
-  Particles parts_, scratch_;
+  Particles parts_, scratch_;  // scratch_: the sort's input
   std::vector<std::uint32_t> offsets_;  // per sub-cell key: start index after sort
   std::vector<std::uint32_t> key_;      // per molecule: cell * subcells + sub-cell, or dead
+  std::vector<std::uint32_t> sort_keys_;  // the sort's input keys
   std::vector<double> sub_scale_;       // per cell: subcells / width
   std::vector<std::vector<std::uint32_t>> hist_;  // per thread: key counts (sort scratch)
   std::vector<std::uint32_t> key_range_total_;     // per thread: molecules in the keys of its cells (sort scratch)
   std::vector<NtcState> ntc_;
-  std::vector<std::uint32_t> thread_cell_;  // per thread: first cell it works, and cells
-  std::vector<std::size_t> thread_begin_;   // per thread: its first molecule, and the end of the sorted ones
-  std::vector<double> cost_;                // partition_threads(): the work of cells [0, c)
+  ThreadSplit split_;          // the split of the phases
+  ThreadSplit scatter_split_;  // the sort's: the split its counts were made over
+  std::vector<ThreadSplit> next_split_;  // per thread: its copy of the split after a sort with a shared prefix
   std::vector<double> cell_move_cost_;      // per cell: move_cost()
   std::vector<double> cell_pair_factor_;    // per cell: NTC candidates / (molecules^2 majorant)
   std::unique_ptr<ThreadTeam> team_;    // config_.threads threads for the parallel phases of a step
