@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -244,7 +245,13 @@ int run_run(int argc, char** argv) {
       std::fprintf(stderr, "kinescape run: phase %-28s %9llu runs, wall %8.3f s, busy per thread", name.c_str(),
                    static_cast<unsigned long long>(times.runs), times.wall);
       for (double b : times.busy) std::fprintf(stderr, " %.3f", b);
-      std::fprintf(stderr, " s\n");
+      std::fprintf(stderr, " s");
+      if (*std::max_element(times.waited.begin(), times.waited.end()) > 0) {
+        std::fprintf(stderr, ", at barriers");
+        for (double w : times.waited) std::fprintf(stderr, " %.3f", w);
+        std::fprintf(stderr, " s");
+      }
+      std::fprintf(stderr, "\n");
       phases += times.wall;
     }
     std::fprintf(stderr, "kinescape run: steps %.3f s, of which outside the phases (one thread) %.3f s\n",

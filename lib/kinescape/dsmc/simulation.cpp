@@ -134,6 +134,7 @@ Simulation::Simulation(RunConfig config)
   clone_keys_.resize(static_cast<std::size_t>(config_.threads));
   move_tally_.resize(static_cast<std::size_t>(config_.threads));
   hist_.resize(static_cast<std::size_t>(config_.threads));
+  share_count_.resize(static_cast<std::size_t>(config_.threads));
   source_stream_ = make_stream(config_.seed, 0);
   probes_ = EscapeProbes(config_.escape_probes, config_.probe_energy_split, config_.collisions, config_.threads,
                          config_.seed);
@@ -556,6 +557,32 @@ void Simulation::count_keys(int t, std::size_t begin, std::size_t end) {
   auto& h = hist_[static_cast<std::size_t>(t)];
   h.assign(keys + 1, 0);
   for (std::size_t i = begin; i < end; ++i) ++h[std::min(key_[i], keys)];
+  if (!shares_prefix()) return;
+  // This thread's molecules in each share of the shared prefix, from its counts in its cache: the prefix then
+  // needs no pass over the other threads' counts before it.
+  auto& share = share_count_[static_cast<std::size_t>(t)];
+  share.resize(static_cast<std::size_t>(config_.threads));
+  for (std::size_t u = 0; u < share.size(); ++u)
+    share[u] = std::accumulate(h.begin() + prefix_share_begin(u), h.begin() + prefix_share_begin(u + 1), 0u);
+}
+
+bool Simulation::shares_prefix() const {
+  // On many keys the threads share the prefix, in equal shares of the keys; on few, one thread does it alone,
+  // before the parallel phase. Measured on 2 threads (KINESCAPE_PHASE_TIMES=1, session 27): lambda0 = 0,
+  // Kn0 = 1e-3, R1 = 5 (2024 keys), by one thread the prefix took 0.47 s of 15.4 (perf; the other thread's
+  // counts cross between the cores a cache line at a time), shared the steps' serial part fell 0.70 -> 0.20 s and
+  // the scatter rose 2.94 -> 3.10 s; lambda0 = 10, Kn0 = 0.01, R1 = 12 (336 keys, 2000 molecules a step), shared
+  // the serial part fell 0.78 -> 0.60 s and the scatter rose 1.95 -> 2.65 s.
+  constexpr std::uint32_t shared_prefix_keys = 1024;
+  return config_.threads > 1 && mesh_.cells() * static_cast<std::uint32_t>(config_.subcells) >= shared_prefix_keys;
+}
+
+std::size_t Simulation::prefix_share_begin(std::size_t u) const {
+  // Equal shares of the keys, with the dead ones' count last: each key reads every thread's count alike (shares by
+  // the threads' cells: the scatter and collisions' phase waited 0.72 s of 14.8 at lambda0 = 0, Kn0 = 1e-3,
+  // R1 = 5 on 2 threads, the thread with the outer cells holding most keys).
+  const std::size_t keys = mesh_.cells() * static_cast<std::size_t>(config_.subcells) + 1;
+  return keys * u / static_cast<std::size_t>(config_.threads);
 }
 
 void Simulation::order_by_keys() {
@@ -571,17 +598,8 @@ void Simulation::order_by_keys() {
 bool Simulation::begin_sort() {
   const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
   const std::size_t n = parts_.size();
-  // On many keys the threads share the prefix, each over the keys of its own cells (where its counts are, in its
-  // cache), with two barriers; on few, one thread does it alone, before. Measured on 2 threads
-  // (KINESCAPE_PHASE_TIMES=1, session 27): lambda0 = 0, Kn0 = 1e-3, R1 = 5 (2024 keys), by one thread the
-  // prefix took 0.47 s of 15.4 (perf; the other thread's counts cross between the cores a cache line at a time),
-  // shared the steps' serial part fell 0.70 -> 0.20 s and the scatter rose 2.94 -> 3.10 s; lambda0 = 10,
-  // Kn0 = 0.01, R1 = 12 (336 keys, 2000 molecules a step), shared the serial part fell 0.78 -> 0.60 s and the
-  // scatter rose 1.95 -> 2.65 s.
-  constexpr std::uint32_t shared_prefix_keys = 1024;
-  const bool shared = config_.threads > 1 && keys >= shared_prefix_keys;
+  const bool shared = shares_prefix();
   offsets_.resize(keys + 1);
-  key_range_total_.resize(static_cast<std::size_t>(config_.threads));
   scatter_split_.cell = split_.cell;
   scatter_split_.begin = split_.begin;
   std::swap(parts_, scratch_);
@@ -604,19 +622,11 @@ void Simulation::prefix_keys(std::uint32_t first, std::uint32_t last, std::uint3
 }
 
 void Simulation::share_prefix(int t) {
-  // Equal shares of the keys (with the dead ones' count last): each key reads every thread's count alike, and
-  // the barriers wait for the thread with most keys (shares by the threads' cells: the scatter and collisions'
-  // phase waited 0.72 s of 14.8 at lambda0 = 0, Kn0 = 1e-3, R1 = 5 on 2 threads).
   const auto k = static_cast<std::size_t>(t);
-  const std::size_t keys = mesh_.cells() * static_cast<std::size_t>(config_.subcells) + 1;
-  const auto T = static_cast<std::size_t>(config_.threads);
-  const auto first = static_cast<std::uint32_t>(keys * k / T), last = static_cast<std::uint32_t>(keys * (k + 1) / T);
-  std::uint32_t total = 0;
-  for (const auto& h : hist_)
-    for (std::uint32_t key = first; key < last; ++key) total += h[key];
-  key_range_total_[k] = total;
-  team_->barrier(t);
-  prefix_keys(first, last, std::accumulate(key_range_total_.begin(), key_range_total_.begin() + t, 0u));
+  std::uint32_t running = 0;  // the molecules in the shares before this thread's
+  for (const auto& share : share_count_) running = std::accumulate(share.begin(), share.begin() + t, running);
+  prefix_keys(static_cast<std::uint32_t>(prefix_share_begin(k)), static_cast<std::uint32_t>(prefix_share_begin(k + 1)),
+              running);
   team_->barrier(t);
 }
 
@@ -834,7 +844,15 @@ void Simulation::step() {
   if (counted) {
     const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
     auto& last = hist_.back();  // the last thread's range runs to the end: the copies and the injected molecules
-    for (std::size_t i = moved; i < parts_.size(); ++i) ++last[std::min(key_[i], keys)];
+    const bool shared = shares_prefix();
+    for (std::size_t i = moved; i < parts_.size(); ++i) {
+      const std::uint32_t key = std::min(key_[i], keys);
+      ++last[key];
+      if (!shared) continue;
+      std::size_t u = 0;
+      while (prefix_share_begin(u + 1) <= key) ++u;
+      ++share_count_.back()[u];
+    }
   } else {
     count_threads();
   }

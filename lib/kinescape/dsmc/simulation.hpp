@@ -198,8 +198,10 @@ class Simulation {
   /// The molecules and keys to scratch_ and sort_keys_ (parts_ and key_ receive the sorted order) and, when
   /// the threads do not share it, the exclusive prefix of the keys' counts; true when they share it.
   bool begin_sort();
-  /// Thread t's part of the prefix shared by the threads, over the keys of its cells, between two barriers.
+  /// Thread t's part of the prefix shared by the threads, over its share of the keys, then a barrier.
   void share_prefix(int t);
+  bool shares_prefix() const;  // the threads share the sort's prefix (on many keys)
+  std::size_t prefix_share_begin(std::size_t u) const;  // the first key of thread u's share of the prefix
   /// The exclusive prefix over (key, thread) of keys [first, last), from `running` molecules before them: each
   /// thread then scatters into its own slots (hist_), deterministic.
   void prefix_keys(std::uint32_t first, std::uint32_t last, std::uint32_t running);
@@ -249,7 +251,7 @@ class Simulation {
   std::vector<std::uint32_t> sort_keys_;  // the sort's input keys
   std::vector<double> sub_scale_;       // per cell: subcells / width
   std::vector<std::vector<std::uint32_t>> hist_;  // per thread: key counts (sort scratch)
-  std::vector<std::uint32_t> key_range_total_;     // per thread: molecules in the keys of its cells (sort scratch)
+  std::vector<std::vector<std::uint32_t>> share_count_;  // per thread: its molecules in each share of the prefix
   std::vector<NtcState> ntc_;
   ThreadSplit split_;          // the split of the phases
   ThreadSplit scatter_split_;  // the sort's: the split its counts were made over

@@ -27,7 +27,8 @@ namespace kinescape::dsmc {
 struct PhaseTimes {
   std::uint64_t runs = 0;
   double wall = 0;           // on the calling thread, from the start of the hand-off to the last thread's end
-  std::vector<double> busy;  // per thread: in its task
+  std::vector<double> busy;    // per thread: in its task, less its barrier waits
+  std::vector<double> waited;  // per thread: at barriers
 };
 
 class ThreadTeam {
@@ -49,12 +50,14 @@ class ThreadTeam {
     if (!timed_) return run_untimed(task);
     PhaseTimes& times = times_[phase];
     times.busy.resize(static_cast<std::size_t>(size()));
+    times.waited.resize(static_cast<std::size_t>(size()));
     const double start = now();
     run_untimed([&](int t) {
       const auto k = static_cast<std::size_t>(t);  // one element per thread
       const double begin = now(), waited = waited_[k];
       task(t);
       times.busy[k] += now() - begin - (waited_[k] - waited);
+      times.waited[k] += waited_[k] - waited;
     });
     times.wall += now() - start;
     ++times.runs;
