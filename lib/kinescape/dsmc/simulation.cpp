@@ -133,8 +133,10 @@ Simulation::Simulation(RunConfig config)
   clones_.resize(static_cast<std::size_t>(config_.threads));
   clone_keys_.resize(static_cast<std::size_t>(config_.threads));
   move_tally_.resize(static_cast<std::size_t>(config_.threads));
-  hist_.resize(static_cast<std::size_t>(config_.threads));
-  share_count_.resize(static_cast<std::size_t>(config_.threads));
+  // One count per thread and one of the molecules appended after the move (copies and the injected).
+  hist_.resize(static_cast<std::size_t>(config_.threads) + 1);
+  share_count_.resize(hist_.size());
+  count_range_.resize(hist_.size());
   source_stream_ = make_stream(config_.seed, 0);
   probes_ = EscapeProbes(config_.escape_probes, config_.probe_energy_split, config_.collisions, config_.threads,
                          config_.seed);
@@ -431,7 +433,7 @@ void Simulation::move_molecules(int t, const ThreadSplit& split, std::size_t n) 
     }
   }
   move_tally_[static_cast<std::size_t>(t)] = {my_esc, my_esc_energy, my_abs, n};
-  count_keys(t, begin, end);  // the sort's count, while the keys are in this core's cache
+  count_keys(t, split, begin, end);  // the sort's count, while the keys are in this core's cache
 }
 
 void Simulation::finish_move() {
@@ -548,41 +550,61 @@ void Simulation::count_threads() {
   partition_threads();
   team_->run("sort count", [&](int t) {
     const auto [begin, end] = thread_range(split_, t, parts_.size());
-    count_keys(t, begin, end);
+    count_keys(t, split_, begin, end);
   });
+  appended_begin_ = parts_.size();  // none appended: all counted with their threads
+  count_keys(config_.threads, split_, appended_begin_, appended_begin_);
 }
 
-void Simulation::count_keys(int t, std::size_t begin, std::size_t end) {
+void Simulation::count_keys(int t, const ThreadSplit& split, std::size_t begin, std::size_t end) {
   const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
-  auto& h = hist_[static_cast<std::size_t>(t)];
+  const auto k = static_cast<std::size_t>(t);
+  auto& h = hist_[k];
   h.assign(keys + 1, 0);
   for (std::size_t i = begin; i < end; ++i) ++h[std::min(key_[i], keys)];
+  // The live keys this thread has molecules in: the prefix reads and writes its counts there only (a thread's
+  // molecules lie in its cells and a few beside them; the counts of the others' cells would cross between the
+  // cores for nothing).
+  // From the molecules where they are few (those appended after the move), else from the counts' ends.
+  std::uint32_t lo = keys, hi = 0;
+  if ((end - begin) * 8 < keys) {
+    for (std::size_t i = begin; i < end; ++i)
+      if (key_[i] < keys) {
+        lo = std::min(lo, key_[i]);
+        hi = std::max(hi, key_[i] + 1);
+      }
+  } else {
+    const auto occupied = [&](std::uint32_t c) { return c != 0; };
+    lo = static_cast<std::uint32_t>(std::find_if(h.begin(), h.end() - 1, occupied) - h.begin());
+    hi = static_cast<std::uint32_t>(keys - (std::find_if(h.rbegin() + 1, h.rend(), occupied) - (h.rbegin() + 1)));
+  }
+  count_range_[k] = {lo, std::max(lo, hi)};
   if (!shares_prefix()) return;
   // This thread's molecules in each share of the shared prefix, from its counts in its cache: the prefix then
   // needs no pass over the other threads' counts before it.
-  auto& share = share_count_[static_cast<std::size_t>(t)];
+  auto& share = share_count_[k];
   share.resize(static_cast<std::size_t>(config_.threads));
-  for (std::size_t u = 0; u < share.size(); ++u)
-    share[u] = std::accumulate(h.begin() + prefix_share_begin(u), h.begin() + prefix_share_begin(u + 1), 0u);
+  for (std::size_t u = 0; u < share.size(); ++u) {
+    const std::uint32_t first = std::clamp(prefix_share_begin(split, u), lo, hi);
+    const std::uint32_t last = std::clamp(prefix_share_begin(split, u + 1), lo, hi);
+    share[u] = std::accumulate(h.begin() + first, h.begin() + last, 0u);
+  }
 }
 
 bool Simulation::shares_prefix() const {
-  // On many keys the threads share the prefix, in equal shares of the keys; on few, one thread does it alone,
-  // before the parallel phase. Measured on 2 threads (KINESCAPE_PHASE_TIMES=1, session 27): lambda0 = 0,
-  // Kn0 = 1e-3, R1 = 5 (2024 keys), by one thread the prefix took 0.47 s of 15.4 (perf; the other thread's
-  // counts cross between the cores a cache line at a time), shared the steps' serial part fell 0.70 -> 0.20 s and
-  // the scatter rose 2.94 -> 3.10 s; lambda0 = 10, Kn0 = 0.01, R1 = 12 (336 keys, 2000 molecules a step), shared
-  // the serial part fell 0.78 -> 0.60 s and the scatter rose 1.95 -> 2.65 s.
+  // On many keys the threads share the prefix, each over the keys of its cells; on few, one thread does it alone,
+  // before the parallel phase. Measured on 2 threads (KINESCAPE_PHASE_TIMES=1, session 27, each thread's count
+  // of every key read): lambda0 = 0, Kn0 = 1e-3, R1 = 5 (2024 keys), by one thread the prefix took 0.47 s of
+  // 15.4 (perf; the other thread's counts cross between the cores a cache line at a time), shared the steps'
+  // serial part fell 0.70 -> 0.20 s and the scatter rose 2.94 -> 3.10 s; lambda0 = 10, Kn0 = 0.01, R1 = 12
+  // (336 keys, 2000 molecules a step), shared the serial part fell 0.78 -> 0.60 s and the scatter rose 1.95 ->
+  // 2.65 s.
   constexpr std::uint32_t shared_prefix_keys = 1024;
   return config_.threads > 1 && mesh_.cells() * static_cast<std::uint32_t>(config_.subcells) >= shared_prefix_keys;
 }
 
-std::size_t Simulation::prefix_share_begin(std::size_t u) const {
-  // Equal shares of the keys, with the dead ones' count last: each key reads every thread's count alike (shares by
-  // the threads' cells: the scatter and collisions' phase waited 0.72 s of 14.8 at lambda0 = 0, Kn0 = 1e-3,
-  // R1 = 5 on 2 threads, the thread with the outer cells holding most keys).
-  const std::size_t keys = mesh_.cells() * static_cast<std::size_t>(config_.subcells) + 1;
-  return keys * u / static_cast<std::size_t>(config_.threads);
+std::uint32_t Simulation::prefix_share_begin(const ThreadSplit& split, std::size_t u) const {
+  return split.cell[u] * static_cast<std::uint32_t>(config_.subcells);
 }
 
 void Simulation::order_by_keys() {
@@ -611,9 +633,13 @@ bool Simulation::begin_sort() {
 }
 
 void Simulation::prefix_keys(std::uint32_t first, std::uint32_t last, std::uint32_t running) {
+  const std::size_t T = hist_.size();
   for (std::uint32_t key = first; key < last; ++key) {
     offsets_[key] = running;
-    for (auto& h : hist_) {
+    for (std::size_t u = 0; u < T; ++u) {
+      const auto [lo, hi] = count_range_[u];
+      if (key - lo >= hi - lo) continue;  // none of thread u's molecules (and the dead, past every range)
+      auto& h = hist_[u];
       const std::uint32_t c = h[key];
       h[key] = running;
       running += c;
@@ -625,7 +651,9 @@ void Simulation::share_prefix(int t) {
   const auto k = static_cast<std::size_t>(t);
   std::uint32_t running = 0;  // the molecules in the shares before this thread's
   for (const auto& share : share_count_) running = std::accumulate(share.begin(), share.begin() + t, running);
-  prefix_keys(static_cast<std::uint32_t>(prefix_share_begin(k)), static_cast<std::uint32_t>(prefix_share_begin(k + 1)),
+  // The keys of its cells (the last thread's also the dead ones' slot, whose offset is the live count).
+  const bool last_share = t + 1 == config_.threads;
+  prefix_keys(prefix_share_begin(scatter_split_, k), prefix_share_begin(scatter_split_, k + 1) + (last_share ? 1 : 0),
               running);
   team_->barrier(t);
 }
@@ -634,12 +662,20 @@ void Simulation::scatter(int t, std::uint32_t lo, std::uint32_t hi, bool inside)
   // Each thread scatters the molecules it counted (its range of the order before this sort, in its cache: equal
   // shares of the molecules scattered by either thread were measured 3% slower in all, with the move's split
   // balanced by collision work; session 26, equal shares counted in pieces by the move: the scatter 3.1 -> 2.85 s,
-  // the collisions after it +0.17 s, of 16 s at lambda0 = 0, Kn0 = 1e-3).
+  // the collisions after it +0.17 s, of 16 s at lambda0 = 0, Kn0 = 1e-3); the last thread also those appended
+  // since the move, with their own counts.
+  const auto [begin, end] = thread_range(scatter_split_, t, scratch_.size());
+  const bool last = t + 1 == config_.threads;
+  const std::size_t moved = last ? appended_begin_ : end;
+  scatter_range(hist_[static_cast<std::size_t>(t)].data(), begin, moved, lo, hi, inside);
+  if (last) scatter_range(hist_.back().data(), moved, end, lo, hi, inside);
+}
+
+void Simulation::scatter_range(std::uint32_t* slot, std::size_t begin, std::size_t end, std::uint32_t lo,
+                               std::uint32_t hi, bool inside) {
   const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
   const std::uint32_t width = hi - lo;  // a key in [lo, hi): key - lo < width, unsigned (dead keys >= keys >= hi)
-  const auto [begin, end] = thread_range(scatter_split_, t, scratch_.size());
   // The arrays' addresses held in locals: the compiler cannot tell that the stores leave the vectors unchanged.
-  std::uint32_t* slot = hist_[static_cast<std::size_t>(t)].data();
   const std::uint32_t* key = sort_keys_.data();
   const double *r = scratch_.r.data(), *vr = scratch_.vr.data(), *vt1 = scratch_.vt1.data(), *vt2 = scratch_.vt2.data();
   double *to_r = parts_.r.data(), *to_vr = parts_.vr.data(), *to_vt1 = parts_.vt1.data(), *to_vt2 = parts_.vt2.data();
@@ -842,17 +878,11 @@ void Simulation::step() {
   finish_move();
   inject();
   if (counted) {
-    const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
-    auto& last = hist_.back();  // the last thread's range runs to the end: the copies and the injected molecules
-    const bool shared = shares_prefix();
-    for (std::size_t i = moved; i < parts_.size(); ++i) {
-      const std::uint32_t key = std::min(key_[i], keys);
-      ++last[key];
-      if (!shared) continue;
-      std::size_t u = 0;
-      while (prefix_share_begin(u + 1) <= key) ++u;
-      ++share_count_.back()[u];
-    }
+    // Their own count (the last thread scatters them, after its own): the injected ones lie in the first cell,
+    // and in the last thread's count they would make the first thread's part of the shared prefix touch all of
+    // that count's keys below its cells (a cache line to and fro between the cores for every 16 keys).
+    appended_begin_ = moved;
+    count_keys(config_.threads, split_, moved, parts_.size());
   } else {
     count_threads();
   }

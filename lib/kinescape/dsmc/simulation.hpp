@@ -191,7 +191,7 @@ class Simulation {
   /// partition_threads(), then each thread's key counts of its range.
   void count_threads();
   /// Thread t's key counts of the molecules [begin, end) into hist_[t].
-  void count_keys(int t, std::size_t begin, std::size_t end);
+  void count_keys(int t, const ThreadSplit& split, std::size_t begin, std::size_t end);
   /// The counting sort, from the counts in hist_ (one per thread, over its range of split_): begin_sort(), then
   /// each thread's share_prefix() where shared and scatter(), then end_sort().
   void order_by_keys();
@@ -201,13 +201,17 @@ class Simulation {
   /// Thread t's part of the prefix shared by the threads, over its share of the keys, then a barrier.
   void share_prefix(int t);
   bool shares_prefix() const;  // the threads share the sort's prefix (on many keys)
-  std::size_t prefix_share_begin(std::size_t u) const;  // the first key of thread u's share of the prefix
+  /// The first key of thread u's share of the prefix (the keys of its cells in `split`, that of its count).
+  std::uint32_t prefix_share_begin(const ThreadSplit& split, std::size_t u) const;
   /// The exclusive prefix over (key, thread) of keys [first, last), from `running` molecules before them: each
   /// thread then scatters into its own slots (hist_), deterministic.
   void prefix_keys(std::uint32_t first, std::uint32_t last, std::uint32_t running);
   /// Thread t's molecules of the sort's input (its range of scatter_split_) whose keys lie in [lo, hi)
   /// (inside) or outside it (not inside), each into its slot in parts_.
   void scatter(int t, std::uint32_t lo, std::uint32_t hi, bool inside);
+  /// The sort's input molecules [begin, end) of one count (slot: its slots) with keys in [lo, hi) or outside it.
+  void scatter_range(std::uint32_t* slot, std::size_t begin, std::size_t end, std::uint32_t lo, std::uint32_t hi,
+                     bool inside);
   void end_sort();  // parts_ and key_ cut to the live molecules
   /// The work split of the parallel phases (move, sort, collide) from the sorted order (offsets_) into
   /// split_; false when there was none for the current mesh (the split then follows the molecule count).
@@ -250,8 +254,10 @@ class Simulation {
   std::vector<std::uint32_t> key_;      // per molecule: cell * subcells + sub-cell, or dead
   std::vector<std::uint32_t> sort_keys_;  // the sort's input keys
   std::vector<double> sub_scale_;       // per cell: subcells / width
-  std::vector<std::vector<std::uint32_t>> hist_;  // per thread: key counts (sort scratch)
+  std::vector<std::vector<std::uint32_t>> hist_;  // per thread, then the appended molecules': key counts (sort scratch)
+  std::size_t appended_begin_ = 0;  // the first molecule appended since the move (the last count's)
   std::vector<std::vector<std::uint32_t>> share_count_;  // per thread: its molecules in each share of the prefix
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> count_range_;  // per thread: the live keys it has molecules in
   std::vector<NtcState> ntc_;
   ThreadSplit split_;          // the split of the phases
   ThreadSplit scatter_split_;  // the sort's: the split its counts were made over
