@@ -188,9 +188,11 @@ class Simulation {
   /// way (measured: cells beside level boundaries 2% low in free molecular flow).
   Fate cross_level(double& r, double& vr, double& vt, int level, int to, Engine& rng) const;
   void sort();  // count_threads(), then order_by_keys()
-  /// partition_threads(), then each thread's key counts of its range.
+  /// partition_threads(), then each thread's key counts of its range (and an empty count of appended molecules).
   void count_threads();
-  /// Thread t's key counts of the molecules [begin, end) into hist_[t].
+  /// The key counts of the molecules [begin, end) into hist_[t] (t = threads: those appended after the move),
+  /// the live keys they lie in (count_range_[t]) and, with a shared prefix, their number in each thread's share
+  /// of `split` (share_count_[t]).
   void count_keys(int t, const ThreadSplit& split, std::size_t begin, std::size_t end);
   /// The counting sort, from the counts in hist_ (one per thread, over its range of split_): begin_sort(), then
   /// each thread's share_prefix() where shared and scatter(), then end_sort().
