@@ -70,7 +70,7 @@ void RunConfig::resolve() {
   require_between("escape-probes", escape_probes, 0, 4096);
   require_between("probe-depth", probe_depth, 0.0, 1.0, true);
   require_between("probe-energy-split", probe_energy_split, 0.0, 40.0);
-  require_between("threads", threads, 1, 256);
+  require_between("threads", threads, 1, max_threads);
   require_between("weight-zones", weight_zones, 1, 1024);
   if ((weight_zones & (weight_zones - 1)) != 0)
     throw InputError("weight-zones = " + std::to_string(weight_zones) + " is not a power of 2 (accepted: 1, 2, 4, ..., 1024)");

@@ -12,6 +12,7 @@
 namespace kinescape::dsmc {
 
 struct RunConfig {
+  static constexpr int max_threads = 256;
   // Physics
   double lambda0 = 0;      // Jeans parameter at R0
   double kn0 = 1e-3;       // l0 / R0
@@ -67,7 +68,7 @@ struct RunConfig {
   int warmup_split = 0;
   // Run control
   std::uint64_t seed = 1;
-  int threads = 1;
+  int threads = 1;  // at most max_threads
 
   /// Collisional flows with lambda0 > 1.5: up to lambda0 ~ 8 subsonic in much of the domain, which they
   /// fill at about the escape rate (measured: lambda0 = 2 and 3 at Kn0 = 0.01, R1 = 12, still drifting after

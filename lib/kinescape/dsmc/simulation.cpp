@@ -621,11 +621,12 @@ bool Simulation::begin_sort() {
   const std::uint32_t keys = mesh_.cells() * static_cast<std::uint32_t>(config_.subcells);
   const std::size_t n = parts_.size();
   const bool shared = shares_prefix();
-  offsets_.resize(keys + 1);
   scatter_split_.cell = split_.cell;
   scatter_split_.begin = split_.begin;
   std::swap(parts_, scratch_);
   std::swap(key_, sort_keys_);
+  std::swap(offsets_, previous_offsets_);  // the split of a shared prefix is computed from them during it
+  offsets_.resize(keys + 1);
   parts_.resize(n);  // at least the live ones
   key_.resize(n);
   if (!shared) prefix_keys(0, keys + 1, 0);
@@ -633,16 +634,42 @@ bool Simulation::begin_sort() {
 }
 
 void Simulation::prefix_keys(std::uint32_t first, std::uint32_t last, std::uint32_t running) {
-  const std::size_t T = hist_.size();
-  for (std::uint32_t key = first; key < last; ++key) {
-    offsets_[key] = running;
-    for (std::size_t u = 0; u < T; ++u) {
-      const auto [lo, hi] = count_range_[u];
-      if (key - lo >= hi - lo) continue;  // none of thread u's molecules (and the dead, past every range)
-      auto& h = hist_[u];
-      const std::uint32_t c = h[key];
-      h[key] = running;
-      running += c;
+  // In pieces of keys where the same counts have molecules (between the ends of their ranges): most keys lie in
+  // one count's range only, where the prefix is a plain scan (session 29, lambda0 = 0, Kn0 = 1e-3, R1 = 5 on 1
+  // thread, against a test of every count's range at every key: 13.35 -> 13.11 ns per particle-step).
+  constexpr std::size_t max_counts = RunConfig::max_threads + 1;  // the threads' and the appended molecules'
+  std::uint32_t ends[2 * max_counts + 2];
+  std::size_t n_ends = 0;
+  ends[n_ends++] = first;
+  ends[n_ends++] = last;
+  for (const auto& [lo, hi] : count_range_)
+    for (const std::uint32_t e : {lo, hi})
+      if (e > first && e < last) ends[n_ends++] = e;
+  std::sort(ends, ends + n_ends);
+  std::uint32_t* offsets = offsets_.data();
+  for (std::size_t p = 0; p + 1 < n_ends; ++p) {
+    const std::uint32_t a = ends[p], b = ends[p + 1];
+    std::uint32_t* counts[max_counts];  // of the counts whose range holds [a, b), in thread order
+    std::size_t n = 0;
+    for (std::size_t u = 0; u < hist_.size(); ++u)
+      if (count_range_[u].first <= a && b <= count_range_[u].second) counts[n++] = hist_[u].data();
+    if (n == 1) {
+      std::uint32_t* h = counts[0];
+      for (std::uint32_t key = a; key < b; ++key) {
+        offsets[key] = running;
+        const std::uint32_t c = h[key];
+        h[key] = running;
+        running += c;
+      }
+      continue;
+    }
+    for (std::uint32_t key = a; key < b; ++key) {
+      offsets[key] = running;
+      for (std::size_t u = 0; u < n; ++u) {
+        const std::uint32_t c = counts[u][key];
+        counts[u][key] = running;
+        running += c;
+      }
     }
   }
 }
@@ -714,23 +741,23 @@ void Simulation::end_sort() {
   key_.resize(live);
 }
 
-bool Simulation::split_threads(ThreadSplit& split) const {
+bool Simulation::split_threads(ThreadSplit& split, const std::vector<std::uint32_t>& offsets) const {
   // One contiguous range of cells per thread, the same in every phase: a thread moves, sorts and collides the
   // molecules it worked in the phase before, still in its core's cache. (Measured at lambda0 = 0, Kn0 = 1e-3: a
   // collide split of its own, balanced by collision work, made the next move 20-40% slower, and 16 interleaved
   // blocks per thread, which balanced every phase, made the move 30% slower.) The ranges are of about equal work:
   // a molecule's move (move_cost(): more where the orbit needs sub-steps, as in free molecular flow near R0), count
   // and scatter, and collision_cost per NTC candidate pair the cell draws at its running
-  // majorant (read here, between phases, though the collisions raise it: the split must be the same for a step's
-  // collisions and the next move, which may run in one phase). The dense cells near R0 hold most candidates, and
-  // there the majorant rises most above its initial value.
+  // majorant (read here, before the collisions of the phase it is for, though they raise it: the split must be
+  // the same for a step's collisions and the next move, which may run in one phase). The dense cells near R0 hold
+  // most candidates, and there the majorant rises most above its initial value.
   // Without a sorted order for the current mesh (before the first sort, after a new mesh) the ranges are equal
   // in indices.
   const auto T = static_cast<std::size_t>(config_.threads);
   const auto S = static_cast<std::uint32_t>(config_.subcells);
   const std::uint32_t cells = mesh_.cells();
-  const bool sorted = offsets_.size() == cells * S + 1 && offsets_.back() <= parts_.size();
-  const std::size_t total = sorted ? offsets_.back() : parts_.size();
+  const bool sorted = offsets.size() == cells * S + 1 && offsets.back() <= parts_.size();
+  const std::size_t total = sorted ? offsets.back() : parts_.size();
   split.cell.assign(T + 1, cells);
   split.begin.assign(T + 1, total);
   split.cell[0] = 0;
@@ -748,7 +775,7 @@ bool Simulation::split_threads(ThreadSplit& split) const {
   cost.resize(cells + 1);
   cost[0] = 0;
   for (std::uint32_t c = 0; c < cells; ++c) {
-    const double count = offsets_[(c + 1) * S] - offsets_[c * S];
+    const double count = offsets[(c + 1) * S] - offsets[c * S];
     const double majorant = config_.collisions ? ntc_[c].sigma_g_max : 0.0;
     const double candidates = count * count * majorant * cell_pair_factor_[c];
     cost[c + 1] = cost[c] + count * cell_move_cost_[c] + collision_cost * candidates;
@@ -758,7 +785,7 @@ bool Simulation::split_threads(ThreadSplit& split) const {
     const double target = cost[cells] * static_cast<double>(t) / static_cast<double>(T);
     while (c < cells && cost[c] < target) ++c;
     split.cell[t] = c;
-    split.begin[t] = offsets_[c * S];
+    split.begin[t] = offsets[c * S];
   }
   return sorted;
 }
@@ -773,6 +800,14 @@ double Simulation::move_cost(std::uint32_t c) const {
   // 2.77 at 1, a cell further: the few wide cells there make the split coarse).
   constexpr double substep_cost = 0.9;
   return steps2 > 1 ? 1 + substep_cost * (std::sqrt(steps2) - 1) : 1.0;
+}
+
+const Simulation::ThreadSplit& Simulation::ranges_in_order(ThreadSplit& split) const {
+  const auto S = static_cast<std::uint32_t>(config_.subcells);
+  split.cell = split_.cell;
+  split.begin.resize(split.cell.size());
+  for (std::size_t u = 0; u < split.cell.size(); ++u) split.begin[u] = offsets_[split.cell[u] * S];
+  return split;
 }
 
 std::pair<std::size_t, std::size_t> Simulation::thread_range(const ThreadSplit& split, int t, std::size_t n) {
@@ -790,7 +825,13 @@ void Simulation::sort_collide_and_sample() {
   // sort's imbalance nor the collisions' waits for the slower thread alone (measured in session 27 on 2 threads at
   // lambda0 = 0, Kn0 = 1e-3, R1 = 5 as separate phases: the slower thread's scatter plus the slower thread's
   // collisions 13.99 s busy, either thread's own sum 13.63 and 13.33 s). The split of the collisions (and the
-  // next move) needs the sorted counts: with a shared prefix each thread computes its copy after the prefix.
+  // next move) follows the sorted counts: this sort's, before the phase, where one thread does the prefix; where
+  // the threads share it, the sort's before, by the first thread before its part of the prefix (the others read
+  // the split after the prefix's barrier). A split from this sort's counts, computed by every thread after the
+  // shared prefix, had each thread read every cell's offset, so that the prefix's writes waited for their lines to
+  // come back from the other core (session 29, lambda0 = 0, Kn0 = 1e-3, R1 = 5 on 2 threads: the prefix of the
+  // thread with the dense cells 0.49 s of 14.8, ~9 ns a key; 7.75 -> 7.35 ns per particle-step). The molecules'
+  // ranges in the sorted order then follow from the offsets after the prefix (ranges_in_order()).
   const bool shared = begin_sort();
   if (!shared) partition_threads();
   if (shared) next_split_.resize(static_cast<std::size_t>(T));
@@ -802,11 +843,10 @@ void Simulation::sort_collide_and_sample() {
   team_->run("sort and collide (and the next move)", [&](int t) {
     const auto k = static_cast<std::size_t>(t);
     if (shared) {
+      if (t == 0) split_threads(split_, previous_offsets_);
       share_prefix(t);
-      split_threads(next_split_[k]);
     }
-    const ThreadSplit& split = shared ? next_split_[k] : split_;
-    const std::uint32_t first_cell = split.cell[k], end_cell = split.cell[k + 1];
+    const std::uint32_t first_cell = split_.cell[k], end_cell = split_.cell[k + 1];
     if (T > 1) {
       scatter(t, first_cell * S, end_cell * S, false);
       team_->barrier(t);
@@ -845,9 +885,9 @@ void Simulation::sort_collide_and_sample() {
       }
     }
     coll[t] = my_coll;
-    if (move_ahead) move_molecules(t, split, offsets_[keys]);
+    if (move_ahead) move_molecules(t, shared ? ranges_in_order(next_split_[k]) : split_, offsets_[keys]);
   });
-  if (shared) std::swap(split_, next_split_[0]);
+  if (shared) ranges_in_order(split_);
   end_sort();
   for (int t = 0; t < T; ++t) collisions_ += coll[t];
   window_.steps += 1;

@@ -217,8 +217,11 @@ class Simulation {
   void end_sort();  // parts_ and key_ cut to the live molecules
   /// The work split of the parallel phases (move, sort, collide) from the sorted order (offsets_) into
   /// split_; false when there was none for the current mesh (the split then follows the molecule count).
-  bool partition_threads() { return split_threads(split_); }
-  bool split_threads(ThreadSplit& split) const;
+  bool partition_threads() { return split_threads(split_, offsets_); }
+  /// `split` = split_'s cells with their first molecules in the sorted order (offsets_); returns it.
+  const ThreadSplit& ranges_in_order(ThreadSplit& split) const;
+  /// The split from the sorted order `offsets` (offsets_, or previous_offsets_ during a sort).
+  bool split_threads(ThreadSplit& split, const std::vector<std::uint32_t>& offsets) const;
   /// A molecule's move in cell c against one of a single leapfrog sub-step (where the gas is collisional, all of
   /// them): the sub-steps KeplerMover::advance takes at a thermal molecule's rate (v^2 = 1.5 C0^2), at least one.
   double move_cost(std::uint32_t c) const;
@@ -253,6 +256,7 @@ class Simulation {
   ShellMesh mesh_;
   Particles parts_, scratch_;  // scratch_: the sort's input
   std::vector<std::uint32_t> offsets_;  // per sub-cell key: start index after sort
+  std::vector<std::uint32_t> previous_offsets_;  // the sort before: kept during a sort (begin_sort())
   std::vector<std::uint32_t> key_;      // per molecule: cell * subcells + sub-cell, or dead
   std::vector<std::uint32_t> sort_keys_;  // the sort's input keys
   std::vector<double> sub_scale_;       // per cell: subcells / width
@@ -263,7 +267,7 @@ class Simulation {
   std::vector<NtcState> ntc_;
   ThreadSplit split_;          // the split of the phases
   ThreadSplit scatter_split_;  // the sort's: the split its counts were made over
-  std::vector<ThreadSplit> next_split_;  // per thread: its copy of the split after a sort with a shared prefix
+  std::vector<ThreadSplit> next_split_;  // per thread: split_ with the ranges after a shared prefix
   std::vector<double> cell_move_cost_;      // per cell: move_cost()
   std::vector<double> cell_pair_factor_;    // per cell: NTC candidates / (molecules^2 majorant)
   std::unique_ptr<ThreadTeam> team_;    // config_.threads threads for the parallel phases of a step
