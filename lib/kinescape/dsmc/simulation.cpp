@@ -834,7 +834,7 @@ void Simulation::sort_collide_and_sample() {
   // ranges in the sorted order then follow from the offsets after the prefix (ranges_in_order()).
   const bool shared = begin_sort();
   if (!shared) partition_threads();
-  if (shared) next_split_.resize(static_cast<std::size_t>(T));
+  if (shared) split_in_order_.resize(static_cast<std::size_t>(T));
   // The next step's move, by each thread right after its collisions (its molecules, in its cache, and its stream
   // next in the same order), when nothing happens between the two steps: one hand-off between threads less, and
   // a thread with few collisions starts moving instead of waiting for the other's dense cells. Same bytes.
@@ -885,7 +885,7 @@ void Simulation::sort_collide_and_sample() {
       }
     }
     coll[t] = my_coll;
-    if (move_ahead) move_molecules(t, shared ? ranges_in_order(next_split_[k]) : split_, offsets_[keys]);
+    if (move_ahead) move_molecules(t, shared ? ranges_in_order(split_in_order_[k]) : split_, offsets_[keys]);
   });
   if (shared) ranges_in_order(split_);
   end_sort();

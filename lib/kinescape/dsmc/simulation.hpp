@@ -267,7 +267,7 @@ class Simulation {
   std::vector<NtcState> ntc_;
   ThreadSplit split_;          // the split of the phases
   ThreadSplit scatter_split_;  // the sort's: the split its counts were made over
-  std::vector<ThreadSplit> next_split_;  // per thread: split_ with the ranges after a shared prefix
+  std::vector<ThreadSplit> split_in_order_;  // per thread: split_ with the ranges after a shared prefix
   std::vector<double> cell_move_cost_;      // per cell: move_cost()
   std::vector<double> cell_pair_factor_;    // per cell: NTC candidates / (molecules^2 majorant)
   std::unique_ptr<ThreadTeam> team_;    // config_.threads threads for the parallel phases of a step
