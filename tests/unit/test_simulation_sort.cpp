@@ -1,8 +1,11 @@
 // The counting sort of the molecules by cell with the threads' shared prefix and the sort and collisions in one
-// phase (simulation.cpp): no molecule lost or written twice, and the same bytes for a seed and thread count.
+// phase (simulation.cpp): no molecule lost or written twice, and the same bytes for a seed and thread count, also
+// across a checkpoint.
 #include "kinescape/dsmc/simulation.hpp"
 
 #include <doctest/doctest.h>
+
+#include <sstream>
 
 using namespace kinescape;
 
@@ -43,4 +46,27 @@ TEST_CASE("the same seed and thread count give the same run on 3 threads") {
   CHECK(sa.n_escaped == sb.n_escaped);
   CHECK(sa.n_absorbed == sb.n_absorbed);
   CHECK(sa.particle_steps == sb.particle_steps);
+}
+
+TEST_CASE("a run on 2 threads interrupted and resumed from its checkpoint repeats the uninterrupted one") {
+  // With the shared prefix the split of a step comes from the sort before it (sort_collide_and_sample), which a
+  // checkpoint between steps must carry over.
+  dsmc::Simulation whole(many_keys_case(2));
+  const dsmc::RunSummary sw = whole.run();
+  dsmc::Simulation first(many_keys_case(2));
+  int boundaries = 0;
+  dsmc::RunHooks hooks;
+  hooks.interrupt = [&] { return ++boundaries == 3; };
+  first.run(hooks);
+  REQUIRE(first.interrupted());
+  std::stringstream checkpoint;
+  first.save(checkpoint);
+  dsmc::Simulation resumed(many_keys_case(2));
+  resumed.load(checkpoint);
+  const dsmc::RunSummary sr = resumed.run();
+  CHECK(sr.molecules_final == sw.molecules_final);
+  CHECK(sr.collisions == sw.collisions);
+  CHECK(sr.n_escaped == sw.n_escaped);
+  CHECK(sr.n_absorbed == sw.n_absorbed);
+  CHECK(sr.particle_steps == sw.particle_steps);
 }
