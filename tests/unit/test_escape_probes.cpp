@@ -109,7 +109,7 @@ TEST_CASE("without collisions every probe with positive energy escapes and no ot
     REQUIRE(unbound > 3);
     REQUIRE(unbound < launched - 3);
     ThreadTeam team(1);
-    const ProbeTally tally = probes.trace(gas, CollideVss(1.0), mover, team);
+    const ProbeTally tally = probes.trace(gas, CollideVss(1.0), mover, team, 0);
     CHECK(tally.launches == launched);
     CHECK(tally.score == doctest::Approx(unbound).epsilon(1e-9).scale(0));
     CHECK(tally.score2 == doctest::Approx(unbound).epsilon(1e-9).scale(0));  // each launch scores 1 or 0

@@ -73,10 +73,11 @@ void EscapeProbes::place(const Profile& profile, const ShellMesh& mesh, double l
 }
 
 ProbeTally EscapeProbes::trace(const GasSnapshot& gas, const CollideVss& model, const KeplerMover& mover,
-                               ThreadTeam& team) {
-  // The crossings in thread order, dealt out in turn: they all happen in the thread that moves the molecules
-  // near r_b (threads move contiguous ranges of the radially sorted molecules), so each thread tracing its own
-  // would leave the others idle.
+                               ThreadTeam& team, std::size_t first_thread) {
+  // The crossings in thread order, dealt out in turn from first_thread: they all happen in the thread that moves
+  // the molecules near r_b (threads move contiguous ranges of the radially sorted molecules), so each thread
+  // tracing its own would leave the others idle; a step has a few (lambda0 = 10, Kn0 = 0.01: 3), so a deal that
+  // always began with the first thread gave it the odd one (busy 16.3 s against 10.8 s on 2 threads).
   crossings_.clear();
   for (auto& list : launches_) {
     crossings_.insert(crossings_.end(), list.begin(), list.end());
@@ -86,7 +87,7 @@ ProbeTally EscapeProbes::trace(const GasSnapshot& gas, const CollideVss& model, 
   std::vector<ProbeTally> part(T);
   team.run("probes", [&](int t) {
     const auto k = static_cast<std::size_t>(t);
-    for (std::size_t i = k; i < crossings_.size(); i += T) {
+    for (std::size_t i = (k + T - first_thread % T) % T; i < crossings_.size(); i += T) {
       const double before = part[k].score, splits_before = part[k].splits;
       trace_one(crossings_[i], gas, model, mover, streams_[k], stacks_[k], part[k]);
       const double score = part[k].score - before;

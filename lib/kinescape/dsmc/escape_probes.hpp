@@ -145,8 +145,10 @@ class EscapeProbes {
 
   /// Thread t's crossings of this step (appended during the move, traced and cleared by trace()).
   std::vector<ProbeLaunch>& launches(int t) { return launches_[static_cast<std::size_t>(t)]; }
-  /// Traces every launch of the step through the gas, dealt out to the threads in turn (each with its own stream).
-  ProbeTally trace(const GasSnapshot& gas, const CollideVss& model, const KeplerMover& mover, ThreadTeam& team);
+  /// Traces every launch of the step through the gas, dealt out to the threads in turn from first_thread (each
+  /// with its own stream).
+  ProbeTally trace(const GasSnapshot& gas, const CollideVss& model, const KeplerMover& mover, ThreadTeam& team,
+                   std::size_t first_thread);
 
   /// Reads or writes the state a checkpoint keeps (streams, radius, window) with its reader or writer.
   template <class IO>

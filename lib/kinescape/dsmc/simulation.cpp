@@ -936,7 +936,10 @@ void Simulation::step() {
 void Simulation::trace_probes() {
   const GasSnapshot gas{parts_, offsets_, mesh_, cell_weight_, ntc_, static_cast<std::uint32_t>(config_.subcells),
                         dt_, cell_level_};
-  const ProbeTally step = probes_.trace(gas, collide_, mover_, *team_);
+  // The deal of the crossings begins with a thread that follows the run's history (the launches so far, which
+  // the checkpoint keeps), so that no thread always gets the odd one.
+  const auto first_thread = static_cast<std::size_t>(probe_tally_.launches) % static_cast<std::size_t>(config_.threads);
+  const ProbeTally step = probes_.trace(gas, collide_, mover_, *team_, first_thread);
   window_probe_score_ += step.score;
   window_probe_energy_ += step.energy;
   probe_tally_.add(step);
