@@ -802,12 +802,10 @@ double Simulation::move_cost(std::uint32_t c) const {
   return steps2 > 1 ? 1 + substep_cost * (std::sqrt(steps2) - 1) : 1.0;
 }
 
-const Simulation::ThreadSplit& Simulation::ranges_in_order(ThreadSplit& split) const {
+void Simulation::set_ranges_in_order(ThreadSplit& split) const {
   const auto S = static_cast<std::uint32_t>(config_.subcells);
-  split.cell = split_.cell;
   split.begin.resize(split.cell.size());
   for (std::size_t u = 0; u < split.cell.size(); ++u) split.begin[u] = offsets_[split.cell[u] * S];
-  return split;
 }
 
 std::pair<std::size_t, std::size_t> Simulation::thread_range(const ThreadSplit& split, int t, std::size_t n) {
@@ -831,10 +829,12 @@ void Simulation::sort_collide_and_sample() {
   // shared prefix, had each thread read every cell's offset, so that the prefix's writes waited for their lines to
   // come back from the other core (session 29, lambda0 = 0, Kn0 = 1e-3, R1 = 5 on 2 threads: the prefix of the
   // thread with the dense cells 0.49 s of 14.8, ~9 ns a key; 7.75 -> 7.35 ns per particle-step). The molecules'
-  // ranges in the sorted order then follow from the offsets after the prefix (ranges_in_order()).
+  // ranges in the sorted order then follow from the offsets after the prefix (set_ranges_in_order()).
   const bool shared = begin_sort();
-  if (!shared) partition_threads();
-  if (shared) split_in_order_.resize(static_cast<std::size_t>(T));
+  if (shared)
+    split_in_order_.resize(static_cast<std::size_t>(T));
+  else
+    partition_threads();
   // The next step's move, by each thread right after its collisions (its molecules, in its cache, and its stream
   // next in the same order), when nothing happens between the two steps: one hand-off between threads less, and
   // a thread with few collisions starts moving instead of waiting for the other's dense cells. Same bytes.
@@ -885,9 +885,13 @@ void Simulation::sort_collide_and_sample() {
       }
     }
     coll[t] = my_coll;
-    if (move_ahead) move_molecules(t, shared ? ranges_in_order(split_in_order_[k]) : split_, offsets_[keys]);
+    if (move_ahead && shared) {
+      split_in_order_[k].cell = split_.cell;
+      set_ranges_in_order(split_in_order_[k]);
+    }
+    if (move_ahead) move_molecules(t, shared ? split_in_order_[k] : split_, offsets_[keys]);
   });
-  if (shared) ranges_in_order(split_);
+  if (shared) set_ranges_in_order(split_);
   end_sort();
   for (int t = 0; t < T; ++t) collisions_ += coll[t];
   window_.steps += 1;

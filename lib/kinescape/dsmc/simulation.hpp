@@ -218,8 +218,8 @@ class Simulation {
   /// The work split of the parallel phases (move, sort, collide) from the sorted order (offsets_) into
   /// split_; false when there was none for the current mesh (the split then follows the molecule count).
   bool partition_threads() { return split_threads(split_, offsets_); }
-  /// `split` = split_'s cells with their first molecules in the sorted order (offsets_); returns it.
-  const ThreadSplit& ranges_in_order(ThreadSplit& split) const;
+  /// The first molecules of `split`'s cells in the sorted order (offsets_) into split.begin.
+  void set_ranges_in_order(ThreadSplit& split) const;
   /// The split from the sorted order `offsets` (offsets_, or previous_offsets_ during a sort).
   bool split_threads(ThreadSplit& split, const std::vector<std::uint32_t>& offsets) const;
   /// A molecule's move in cell c against one of a single leapfrog sub-step (where the gas is collisional, all of
