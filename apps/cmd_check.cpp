@@ -16,9 +16,9 @@ namespace {
 constexpr const char* usage =
     "Usage: kinescape check --claims FILE --data DIR [--profile quick|standard|paper] [--details]\n"
     "  Measures every claim of FILE from the run outputs DIR/<case>/{profile.dat,run.json} and prints one line\n"
-    "  per claim (id, measured value +- standard error, expectation, PASS | FAIL | NOT-CHECKED (reason)) and\n"
-    "  'N passed, N failed, N not checked' (--json: the same as JSON). Exit status 1 when a claim checked at the\n"
-    "  profile fails.";
+    "  per claim (id, measured value +- standard error, expectation, PASS | FAIL | NOT-RUN (its case has no run\n"
+    "  output) | NOT-CHECKED (reason)) and 'N passed, N failed, ... N not checked[, N not run]' (--json: the same\n"
+    "  as JSON). Exit status 1 when a claim checked at the profile fails or is not run.";
 
 }  // namespace
 
@@ -39,16 +39,17 @@ int run_check(int argc, char** argv) {
   const auto data = required<std::string>(vm, "data");
   const auto profile = vm["profile"].as<std::string>();
   const bool json = vm.count("json") > 0;
-  int passed = 0, failed = 0, skipped = 0, disagree = 0;
+  int passed = 0, failed = 0, skipped = 0, disagree = 0, not_run = 0;
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (const auto& claim : claims) {
     const io::ClaimResult r = io::evaluate(claim, data, profile);
     (r.verdict == io::Verdict::pass          ? passed
      : r.verdict == io::Verdict::fail        ? failed
      : r.verdict == io::Verdict::disagrees   ? disagree
+     : r.verdict == io::Verdict::not_run     ? not_run
                                              : skipped) += 1;
     if (json) {
-      const char* verdicts[] = {"PASS", "FAIL", "NOT-CHECKED", "DISAGREES"};
+      const char* verdicts[] = {"PASS", "FAIL", "NOT-CHECKED", "DISAGREES", "NOT-RUN"};
       nlohmann::ordered_json j{{"id", r.id},
                                {"claim", claim.text},
                                {"quantity", claim.quantity},
@@ -74,13 +75,14 @@ int run_check(int argc, char** argv) {
   }
   if (json)
     std::cout << nlohmann::ordered_json{{"profile", profile}, {"claims", results}, {"passed", passed},
-                                        {"failed", failed}, {"disagrees", disagree}, {"not_checked", skipped}}
+                                        {"failed", failed}, {"disagrees", disagree}, {"not_checked", skipped},
+                                        {"not_run", not_run}}
                      .dump(2)
               << '\n';
   else
     std::cout << passed << " passed, " << failed << " failed, " << disagree << " documented disagreements, " << skipped
-              << " not checked\n";
-  return failed > 0 ? 1 : exit_ok;
+              << " not checked" << (not_run > 0 ? ", " + std::to_string(not_run) + " not run" : "") << '\n';
+  return failed + not_run > 0 ? 1 : exit_ok;
 }
 
 }  // namespace kinescape::cli

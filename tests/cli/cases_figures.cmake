@@ -30,6 +30,6 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/claims_incomplete.ini "[X.1]\nclaim = c\n
 kinescape_cli_test(check_claims_incomplete EXIT 2 REGEX "claims_incomplete.ini:1: claim X.1 has no 'rationale'" ONE_LINE
                    ARGS check --claims ${CMAKE_CURRENT_BINARY_DIR}/claims_incomplete.ini --data .)
 kinescape_cli_test(check_without_runs_fails EXIT 1
-                   REGEX "F5.b +- +expected > 3 \\(2 sigma\\)  FAIL \\(no run output 'no_such_dir/collisional/run.json'.*[0-9]+ passed, [1-9][0-9]* failed"
+                   REGEX "F5.b +- +expected > 3 \\(2 sigma\\)  NOT-RUN \\(no run output 'no_such_dir/collisional/run.json'.*[0-9]+ passed, 0 failed, .* not checked, [1-9][0-9]* not run"
                    ARGS check --claims ${PROJECT_SOURCE_DIR}/validation/claims/fig5.ini --data no_such_dir)
 kinescape_cli_test(profile_isentropic_needs_run EXIT 2 REGEX "run" ONE_LINE ARGS profile --kind isentropic)

@@ -315,8 +315,10 @@ TEST_CASE("check: a synthetic run whose heat flux departs from Fourier's law by 
 
   const auto missing = io::evaluate(claims[3], dir.string(), "standard");
   CHECK_FALSE(missing.measured);
-  CHECK(missing.verdict == io::Verdict::fail);
+  CHECK(missing.verdict == io::Verdict::not_run);  // no run output: not run, not a measured FAIL
   CHECK(missing.reason.find("nowhere/run.json' (run the case first)") != std::string::npos);
+  CHECK(io::format_result(missing).ends_with("expected > 0 (2 sigma)  NOT-RUN (" + missing.reason + ")"));
+  CHECK(io::evaluate(claims[3], dir.string(), "quick").verdict == io::Verdict::not_run);
   CHECK_THROWS_AS(io::evaluate(claims[0], dir.string(), "fast"), InputError);
   fs::remove_all(dir);
 }

@@ -241,8 +241,12 @@ ClaimResult evaluate(const Claim& claim, const std::string& data_dir, std::strin
   const auto expectation = claim.expectations.find(std::string(profile));
   if (expectation != claim.expectations.end()) r.expected = expectation->second.text();
   const ProfileStatus& status = claim.status.at(std::string(profile));
+  bool run_missing = false;
   try {
     r.measured = measure(claim, data_dir);
+  } catch (const MissingRun& e) {
+    r.reason = e.what();
+    run_missing = true;
   } catch (const InputError& e) {
     r.reason = e.what();
   }
@@ -254,6 +258,8 @@ ClaimResult evaluate(const Claim& claim, const std::string& data_dir, std::strin
     r.verdict = holds ? Verdict::pass : status.disagreement ? Verdict::disagrees : Verdict::fail;
     if (r.verdict == Verdict::disagrees) r.reason = status.reason;
     if (holds && status.disagreement) r.reason = "the documented disagreement did not show: " + status.reason;
+  } else if (run_missing) {
+    r.verdict = Verdict::not_run;
   }
   return r;
 }
@@ -272,6 +278,7 @@ std::string format_result(const ClaimResult& result) {
     case Verdict::disagrees: return line + "DISAGREES (documented: " + result.reason + ")";
     case Verdict::fail: return line + "FAIL" + (result.reason.empty() ? "" : " (" + result.reason + ")");
     case Verdict::not_checked: return line + "NOT-CHECKED (" + result.reason + ")";
+    case Verdict::not_run: return line + "NOT-RUN (" + result.reason + ")";
   }
   return line;
 }

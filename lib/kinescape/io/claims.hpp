@@ -65,13 +65,14 @@ std::vector<Claim> read_claims(const std::string& path);
 
 /// Measures claim.quantity from the run output directory data_dir/<case> (`case` is a parameter of the claim)
 /// or, where they exist, from the independent replicas data_dir/<case>.1, <case>.2, ...: their mean, with the
-/// larger of their scatter / sqrt(N) and the mean single-run error / sqrt(N). Throws InputError when the data
-/// are missing or do not allow the measurement.
+/// larger of their scatter / sqrt(N) and the mean single-run error / sqrt(N). Throws MissingRun when a case has
+/// no run output, InputError when the data do not allow the measurement.
 Measured measure(const Claim& claim, const std::string& data_dir);
 
 /// disagrees: a checked claim failed where a documented disagreement with the paper says it would (our
-/// result kept, the evidence in the claim's status); it does not fail the figure.
-enum class Verdict { pass, fail, not_checked, disagrees };
+/// result kept, the evidence in the claim's status); it does not fail the figure. not_run: a checked claim
+/// whose case has no run output (a profile computed in part); it fails the figure but is not a measured FAIL.
+enum class Verdict { pass, fail, not_checked, disagrees, not_run };
 
 struct ClaimResult {
   std::string id;
@@ -79,7 +80,7 @@ struct ClaimResult {
   std::string expected;              ///< expectation text at the profile (empty if none)
   double sigmas = 2;
   Verdict verdict = Verdict::fail;
-  std::string reason;                ///< why FAIL without a value, or why NOT-CHECKED
+  std::string reason;                ///< why FAIL without a value, why NOT-RUN, or why NOT-CHECKED
 };
 
 /// Measures and judges one claim at a profile (one of fidelity_profiles).

@@ -72,7 +72,7 @@ struct CaseData {
 CaseData load_case(const fs::path& dir) {
   const fs::path json_path = dir / "run.json";
   std::ifstream in(json_path);
-  if (!in) throw InputError("no run output '" + json_path.string() + "' (run the case first)");
+  if (!in) throw MissingRun("no run output '" + json_path.string() + "' (run the case first)");
   nlohmann::json run;
   try {
     run = nlohmann::json::parse(in);
