@@ -496,10 +496,11 @@ TEST_CASE("claims: a documented disagreement is DISAGREES when it shows and PASS
   CHECK(absent.reason == "the documented disagreement did not show: our Phi is 5x below the paper's (paper.md)");
   CHECK(io::format_result(absent).ends_with("PASS (the documented disagreement did not show: our Phi is 5x below the "
                                             "paper's (paper.md))"));
-  // No measurement is no evidence either way: a missing run fails even where a disagreement is documented.
+  // No measurement is no evidence either way: a missing run is NOT-RUN (which fails the figure), not DISAGREES,
+  // even where a disagreement is documented.
   const auto missing = io::evaluate(claim("nowhere", "> 1e-3"), root, "standard");
   CHECK_FALSE(missing.measured);
-  CHECK(missing.verdict == io::Verdict::fail);
+  CHECK(missing.verdict == io::Verdict::not_run);
 }
 
 TEST_CASE("measure_run: a run that never became steady is refused, with its reason") {
