@@ -44,7 +44,8 @@ clean:
 # Paper figures: figures/figN/figure.ini declares one; scripts/figure does the work.
 #   make figN         run the cases (cached in data/cache/<key>), plot, check the claims
 #   make figN-run     only the runs;  make figN-plot  only the plot (never runs a simulation)
-#   make figN-check   only the checks (exit 1 when a claim fails)
+#   make figN-check   only the checks (exit 1 when a claim fails);  make figN-status  which runs are done, in
+#                     progress (their last progress line) or not started
 # PROFILE=quick|standard|paper (default standard), FORCE=1 recomputes cached runs.
 FORCE ?= 0
 FIGURES := $(sort $(patsubst figures/%/figure.ini,%,$(wildcard figures/*/figure.ini)))
@@ -61,6 +62,9 @@ fig%-plot: cli
 
 fig%-check: cli
 	$(FIGURE) fig$* check
+
+fig%-status:
+	$(FIGURE) fig$* status
 
 fig%: cli
 	$(FIGURE) fig$* all

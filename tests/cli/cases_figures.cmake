@@ -14,6 +14,18 @@ foreach(fig fig1 fig2 fig3 fig4 fig5)
   endif()
   set(previous_figure ${fig})
 endforeach()
+# `scripts/figure figN status` after the quick pipeline: every run of fig5 is in the cache; with an empty cache
+# none is started.
+add_test(NAME cli/fig5_quick_status
+         COMMAND env PROFILE=quick KINESCAPE=$<TARGET_FILE:kinescape_cli> CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/figures/cache
+                 ${PROJECT_SOURCE_DIR}/scripts/figure fig5 status)
+set_tests_properties(cli/fig5_quick_status PROPERTIES LABELS validation DEPENDS cli/fig5_quick RESOURCE_LOCK figure_cache
+                     PASS_REGULAR_EXPRESSION "case collisional: done \\(cache [0-9a-f]+, t = [0-9]+ R0/C0.*status: quick profile, 4 of 4 runs done")
+add_test(NAME cli/fig5_status_empty_cache
+         COMMAND env PROFILE=quick KINESCAPE=$<TARGET_FILE:kinescape_cli> CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/figures/no_cache
+                 ${PROJECT_SOURCE_DIR}/scripts/figure fig5 status)
+set_tests_properties(cli/fig5_status_empty_cache PROPERTIES LABELS unit
+                     PASS_REGULAR_EXPRESSION "case collisional: not started.*status: quick profile, 0 of 4 runs done")
 
 # `kinescape profile` and `kinescape check`: tables and verdicts, one-line errors (exit 2), failed claims (exit 1).
 kinescape_cli_test(profile_collisionless_table EXIT 0 REGEX "# r_R0 n_n0 u_C0 T_T0 Tpar_T0 Tperp_T0 q_q0 flux_Phi00.1 0[.]99991"
