@@ -241,12 +241,11 @@ ClaimResult evaluate(const Claim& claim, const std::string& data_dir, std::strin
   const auto expectation = claim.expectations.find(std::string(profile));
   if (expectation != claim.expectations.end()) r.expected = expectation->second.text();
   const ProfileStatus& status = claim.status.at(std::string(profile));
-  bool run_missing = false;
   try {
     r.measured = measure(claim, data_dir);
   } catch (const MissingRun& e) {
     r.reason = e.what();
-    run_missing = true;
+    r.verdict = Verdict::not_run;  // stays so where the claim is checked at this profile
   } catch (const InputError& e) {
     r.reason = e.what();
   }
@@ -258,8 +257,6 @@ ClaimResult evaluate(const Claim& claim, const std::string& data_dir, std::strin
     r.verdict = holds ? Verdict::pass : status.disagreement ? Verdict::disagrees : Verdict::fail;
     if (r.verdict == Verdict::disagrees) r.reason = status.reason;
     if (holds && status.disagreement) r.reason = "the documented disagreement did not show: " + status.reason;
-  } else if (run_missing) {
-    r.verdict = Verdict::not_run;
   }
   return r;
 }
